@@ -1,0 +1,70 @@
+# SPDX-License-Identifier: MIT
+# tilt — the root Makefile drives CMake (userspace, C++20) and Kbuild (driver).
+#
+#   make deps         install the Debian packages the project needs (idempotent)
+#   make              build userspace into build/bin/ and the driver module
+#   make test         every test: unit, D-Bus integration, driver in QEMU (6.1, 6.12)
+#   make test-unit    GoogleTest suites through CTest
+#   make test-kernel  the driver's tests inside real kernels under QEMU
+#   make demo         the main job, on the simulated sensor
+#   make bench        accuracy Monte Carlo and performance figures
+#   make install      DESTDIR=... PREFIX=/usr
+
+BUILD   ?= build
+PREFIX  ?= /usr
+DESTDIR ?=
+JOBS    ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel \
+        lint-driver demo bench install clean
+
+all: userspace driver
+
+deps:
+	@bash scripts/deps.sh
+
+$(BUILD)/CMakeCache.txt:
+	@bash scripts/deps.sh
+	cmake -S . -B $(BUILD) -DCMAKE_INSTALL_PREFIX=$(PREFIX) $(CMAKE_FLAGS)
+
+configure: $(BUILD)/CMakeCache.txt
+
+userspace: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+driver:
+	@bash scripts/deps.sh
+	$(MAKE) -C driver
+
+test: deps
+	@start=$$(date +%s); \
+	$(MAKE) --no-print-directory test-unit && \
+	$(MAKE) --no-print-directory test-dbus && \
+	$(MAKE) --no-print-directory test-kernel; rc=$$?; \
+	echo "make test: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
+
+test-unit: userspace
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE 'dbus'
+
+test-dbus: userspace
+	@if [ -f tests/dbus/run.sh ]; then bash tests/dbus/run.sh $(BUILD); else echo "test-dbus: no D-Bus tests yet"; fi
+
+test-kernel: deps
+	@if [ -f tests/kernel/vm/run.sh ]; then bash tests/kernel/vm/run.sh; else echo "test-kernel: no kernel tests yet"; fi
+
+lint-driver: deps
+	$(MAKE) -C driver lint
+
+demo: userspace
+	@bash scripts/demo.sh $(BUILD)
+
+bench: userspace
+	@bash scripts/bench.sh $(BUILD)
+
+install: userspace
+	DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
+
+clean:
+	rm -rf $(BUILD)
+	-$(MAKE) -C driver clean

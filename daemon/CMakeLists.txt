@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: MIT
+file(GLOB TILTCTL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tiltctl/*.cpp)
+add_executable(tiltctl ${TILTCTL_SOURCES})
+target_link_libraries(tiltctl PRIVATE tilt CLI11::CLI11 PkgConfig::LIBSYSTEMD)
+install(TARGETS tiltctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+file(GLOB TILTD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/*.cpp)
+if(TILTD_SOURCES)
+  # tiltd's logic lives in a library so the unit tests link the same code.
+  list(FILTER TILTD_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+  add_library(tiltd_core STATIC ${TILTD_SOURCES})
+  target_include_directories(tiltd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tiltd)
+  target_link_libraries(tiltd_core PUBLIC tilt CLI11::CLI11 PkgConfig::LIBSYSTEMD
+                        PkgConfig::LIBGPIODCXX PkgConfig::INIREADER)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)
+    add_executable(tiltd ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)
+    target_link_libraries(tiltd PRIVATE tiltd_core)
+    install(TARGETS tiltd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
+  endif()
+endif()
+install(FILES org.tiltd.Tilt1.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/dbus-1/interfaces)

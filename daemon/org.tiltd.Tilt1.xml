@@ -1,0 +1,129 @@
+<!DOCTYPE node PUBLIC "-//freedesktop//DTD D-BUS Object Introspection 1.0//EN"
+ "http://www.freedesktop.org/standards/dbus/1.0/introspect.dtd">
+<!-- SPDX-License-Identifier: MIT -->
+<!--
+  tiltd: inclination of a vehicle from an accelerometer/gyroscope combo sensor.
+  Bus name org.tiltd.Tilt1, object /org/tiltd/Tilt1.
+  Angles in degrees, temperature in °C, rates in °/s, time in µs (CLOCK_REALTIME).
+  A reading that is not available is NaN (no sensor yet, not enough samples).
+-->
+<node name="/org/tiltd/Tilt1">
+  <interface name="org.tiltd.Tilt1">
+    <!-- Vehicle pitch (nose up positive) and roll (right side down positive), after
+         calibration, temperature compensation, averaging and the mount matrix. -->
+    <property name="Pitch" type="d" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <property name="Roll" type="d" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- Live worst-case accuracy of Pitch/Roll (± degrees, k-sigma). -->
+    <property name="Accuracy" type="d" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <property name="Temperature" type="d" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <property name="YawRate" type="d" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- True while the averaged window holds no sample taken in motion. -->
+    <property name="Stationary" type="b" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- "uncalibrated" or the steps applied, joined by '+': zero, flip,
+         temp-offset, temp-gain, six-position, linearity. -->
+    <property name="CalibrationState" type="s" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- Sensor output data rate (Hz). -->
+    <property name="SampleRate" type="d" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- Samples in the current mean. -->
+    <property name="Averaging" type="u" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- "running", "no-sensor" or "fault". -->
+    <property name="SensorState" type="s" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- Time of the newest sample in the published reading (µs, CLOCK_REALTIME). -->
+    <property name="Timestamp" type="t" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- The sensor in use: model, serial, backend description. -->
+    <property name="Sensor" type="s" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <!-- One consistent snapshot of every reading above, taken at one instant.
+         Keys: Pitch, Roll, Accuracy, Temperature, YawRate, Stationary,
+         CalibrationState, SampleRate, Averaging, SensorState, Timestamp, Sensor. -->
+    <method name="GetSnapshot">
+      <arg name="snapshot" type="a{sv}" direction="out"/>
+    </method>
+  </interface>
+
+  <!-- Privileged (root and group tilt): calibration on the bench or in a chamber.
+       Errors: org.tiltd.Error.InvalidArgument, .Busy, .NoSensor, .NotStationary,
+       .Cancelled, .NotEnoughCaptures, .InvalidCalibration, .NothingPending,
+       .StoreFailed. -->
+  <interface name="org.tiltd.Tilt1.Calibration">
+    <!-- Average `samples` stationary samples with the part in `position` and keep
+         the capture; the temperature is recorded from the sensor. Replies when the
+         capture is complete; CaptureProgress is emitted on the way. A capture is
+         restarted when the part moves, and fails with NotStationary after 10 s
+         of motion. position: level, +x, -x, +y, -y, +z, -z, or angle:DEG for a
+         linearity point (DEG about the y axis, -90..90). samples: 16..100000. -->
+    <method name="Capture">
+      <arg name="position" type="s" direction="in"/>
+      <arg name="samples" type="u" direction="in"/>
+      <!-- keys: Position, Samples, Temperature, AccelX, AccelY, AccelZ (g),
+           NoiseRms (mg) -->
+      <arg name="result" type="a{sv}" direction="out"/>
+    </method>
+    <method name="CancelCapture"/>
+    <!-- Fit a calibration from the captures kept. method: auto (the best the
+         captures allow), zero, flip, six-position. Temperature compensation is
+         added when captures exist at two or three temperatures, linearity when
+         angle captures exist. The result is pending until Commit. -->
+    <method name="Compute">
+      <arg name="method" type="s" direction="in"/>
+      <arg name="calibration" type="s" direction="out"/>
+    </method>
+    <!-- The pending calibration (or the active one when none is pending), JSON. -->
+    <method name="Inspect">
+      <arg name="calibration" type="s" direction="out"/>
+    </method>
+    <!-- Write the pending calibration atomically to the store and apply it. -->
+    <method name="Commit"/>
+    <!-- Drop captures and the pending calibration; with `factory`, also delete
+         the stored calibration and run uncalibrated. -->
+    <method name="Reset">
+      <arg name="factory" type="b" direction="in"/>
+    </method>
+    <!-- The active calibration as a store file (JSON). -->
+    <method name="Export">
+      <arg name="calibration" type="s" direction="out"/>
+    </method>
+    <!-- Validate a store file (checksum, version, part) and make it pending. -->
+    <method name="Import">
+      <arg name="calibration" type="s" direction="in"/>
+    </method>
+    <property name="Captures" type="a(sudd)" access="read">
+      <!-- position, samples, temperature (°C), noise rms (mg) -->
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <property name="Capturing" type="b" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <property name="Pending" type="b" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
+    <signal name="CaptureProgress">
+      <arg name="position" type="s"/>
+      <arg name="done" type="u"/>
+      <arg name="total" type="u"/>
+    </signal>
+  </interface>
+</node>

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// Where samples come from. A backend knows devices, files or a simulation, and
+// hands over every decoded sample; it knows nothing of angles or calibration.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "tilt/sample.hpp"
+
+namespace tilt {
+
+// What the backend found. `model` is the part ("adxc1500", "adxc1501", or the IIO
+// device name of another accelerometer); calibrations are bound to model+serial.
+struct sensor_info {
+	std::string model;
+	std::string serial;      // empty when the part has none
+	std::string description; // human readable: URI, device path, "simulated", file
+	unsigned accel_axes = 3;
+	bool has_gyro = true;
+	bool has_temperature = true;
+	double sample_rate_hz = 0.0; // 0 when unknown (e.g. a replay without time)
+};
+
+enum class read_status {
+	ok,          // zero or more samples were delivered; more may come
+	end_of_data, // a finite source (file, bounded simulation) is exhausted
+	device_lost, // the device vanished (unbind, unplug); see backend::reconnect()
+};
+
+using sample_sink = std::function<void(const sample &)>;
+
+class backend {
+public:
+	virtual ~backend() = default;
+	backend() = default;
+	backend(const backend &) = delete;
+	backend &operator=(const backend &) = delete;
+
+	[[nodiscard]] virtual const sensor_info &info() const = 0;
+
+	// A file descriptor to poll for POLLIN inside an event loop, or -1 for a source
+	// that is always ready (files, an unpaced simulation).
+	[[nodiscard]] virtual int poll_fd() const = 0;
+
+	// Deliver the samples that are ready now, at most max_samples of them, without
+	// blocking when poll_fd() >= 0. Every sample read is delivered: none is dropped.
+	virtual read_status read(const sample_sink &sink, std::size_t max_samples) = 0;
+
+	// After device_lost: try to find and open the device again. Returns true when the
+	// backend runs again; the default is a source that cannot come back.
+	virtual bool reconnect() { return false; }
+};
+
+} // namespace tilt

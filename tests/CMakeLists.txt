@@ -1,0 +1,24 @@
+# SPDX-License-Identifier: MIT
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary per tests/unit/<name>_test.cpp: test_<name>.
+file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+foreach(src ${UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "_test$" "" name ${name})
+  add_executable(test_${name} ${src})
+  target_link_libraries(test_${name} PRIVATE tilt GTest::gtest GTest::gmock GTest::gtest_main)
+  if(TARGET tiltd_core)
+    target_link_libraries(test_${name} PRIVATE tiltd_core)
+  endif()
+  target_compile_definitions(test_${name} PRIVATE TILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
+endforeach()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dbus/CMakeLists.txt)
+  add_subdirectory(dbus)
+endif()
