@@ -21,6 +21,8 @@ PKGS=(
 	device-tree-compiler dt-schema
 	# driver tests in real kernels under QEMU
 	qemu-system-x86 busybox-static cpio gzip xz-utils kmod
+	# pahole: the 6.12 headers (CONFIG_DEBUG_INFO_BTF_MODULES) run it for every module
+	dwarves
 )
 
 missing=()

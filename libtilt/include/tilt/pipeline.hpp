@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MIT
+// The per-sample pipeline shared by tiltd, `tiltctl replay` and the benchmarks:
+//   calibration → temperature compensation → stationarity-gated averaging →
+//   inclination (through the mount matrix) → accuracy.
+// Pure and deterministic: no I/O, no clock, no allocation after construction.
+// push() is the hot path and does only the arithmetic that must happen per
+// sample; trigonometry and the accuracy estimate run in current_reading().
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "tilt/accuracy.hpp"
+#include "tilt/averaging.hpp"
+#include "tilt/calibration.hpp"
+#include "tilt/reading.hpp"
+#include "tilt/sample.hpp"
+#include "tilt/stationarity.hpp"
+#include "tilt/units.hpp"
+
+namespace tilt {
+
+enum class averaging_mode {
+	running, // mean of the last n samples, updated every sample
+	block,   // mean of consecutive blocks of n samples, updated every n samples
+};
+
+struct pipeline_config {
+	averaging_mode mode = averaging_mode::running;
+	std::size_t average_n = 100;
+	stationarity_config stationarity{};
+	// Sensor frame → vehicle frame (IIO in_accel_mount_matrix, see mount.hpp).
+	matrix3 mount = identity3;
+	// Temperature-dependent coefficients are re-evaluated when the temperature
+	// moved by more than this since the last evaluation.
+	celsius coefficient_step{0.05};
+	accuracy_model accuracy{};
+};
+
+class pipeline {
+public:
+	explicit pipeline(const pipeline_config &cfg = {}, const calibration &cal = {});
+
+	// One sample in. Returns true when a new complete mean is available: every
+	// sample once the running window is full, once per block in block mode.
+	bool push(const sample &s);
+
+	// The reading of the current mean; before any sample, a default reading with
+	// averaged == 0. In block mode the last completed block (the partial block
+	// before the first one completes).
+	[[nodiscard]] reading current_reading() const;
+
+	// Swap the calibration (tiltd commits a new one). The mean restarts: samples
+	// corrected by the old calibration never mix with the new ones.
+	void set_calibration(const calibration &cal);
+	[[nodiscard]] const tilt::calibration &current_calibration() const { return cal_; }
+	void set_mount(const matrix3 &mount);
+
+	// Forget all samples (averaging and stationarity state).
+	void reset();
+
+	[[nodiscard]] const pipeline_config &config() const { return cfg_; }
+	[[nodiscard]] std::uint64_t samples() const { return samples_; }
+	[[nodiscard]] std::uint64_t motion_events() const { return detector_.motion_events(); }
+	// Corrected sensor-frame accelerometer of the current mean (g).
+	[[nodiscard]] std::array<g_force, 3> mean_accel() const;
+
+private:
+	void refresh_coefficients(double t);
+	void restart_mean();
+
+	pipeline_config cfg_;
+	tilt::calibration cal_;
+	stationarity_detector detector_;
+	running_mean<3> window_;
+	block_mean<3> block_;
+	// The calibration at the cached temperature as an affine map a = m·raw + t;
+	// then the linearity term when any axis has one.
+	std::array<std::array<double, 3>, 3> m_{};
+	std::array<double, 3> t_{};
+	std::array<double, 3> k2_{};
+	std::array<double, 3> k3_{};
+	bool linear_only_ = true;
+	double cached_t_ = 0.0;
+	bool cached_ = false;
+	// Newest sample.
+	std::chrono::nanoseconds time_{};
+	double temperature_ = 25.0;
+	double yaw_rate_ = 0.0;
+	unsigned axes_ = 3;
+	std::uint64_t samples_ = 0;
+};
+
+} // namespace tilt

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: MIT
+// The calibration store: one JSON file per part, versioned and checksummed, written
+// atomically. A file that is missing, damaged, of another version or of another part
+// is refused with a tilt::store_error saying exactly what is wrong; it is never used
+// silently.
+//
+// Format (version 1), keys in this order on disk, "crc32" last:
+//   {
+//     "format": "tilt-calibration", "version": 1,
+//     "model": "adxc1501", "serial": "1234", "accel_axes": 3,
+//     "steps": "flip+temp-offset",              (names of steps_to_string)
+//     "reference_temperature_c": 25.0,
+//     "temperature_points_c": [-40.0, 25.0, 105.0],
+//     "axes": { "x": { "offset_g": {"a":…,"b":…,"c":…}, "gain": {"a":…,"b":…,"c":…},
+//                      "k2": …, "k3": … }, "y": {…}, "z": {…} },
+//     "cross_axis": [[…,…,…],[…,…,…],[…,…,…]],
+//     "residual_rms_mg": 0.4,
+//     "created": "2024-05-01T12:00:00Z",
+//     "crc32": "89abcdef"
+//   }
+// crc32 (zlib, 8 lower-case hex digits) covers the canonical serialization of the
+// object without "crc32": nlohmann::json::dump() with no indentation, keys sorted.
+// Numbers are written with round-trip precision, so load(save(c)) == c exactly.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "tilt/calibration.hpp"
+
+namespace tilt {
+
+inline constexpr std::string_view calibration_format_tag = "tilt-calibration";
+inline constexpr int calibration_format_version = 1;
+
+// Which part a calibration must belong to. nullopt skips the check (inspection
+// tools only; the daemon always states both). A calibration with an empty serial is
+// not bound to one part and matches any serial of its model.
+struct part_identity {
+	std::optional<std::string> model;
+	std::optional<std::string> serial;
+};
+
+// Serialize; throws store_error for a calibration that could not be read back
+// (non-finite numbers, values out of range).
+[[nodiscard]] std::string to_json_text(const calibration &cal);
+
+// Parse and check everything: format, version, checksum, part, completeness,
+// ranges. `source` names the text in messages (a path, "<stdin>").
+[[nodiscard]] calibration from_json_text(std::string_view text, const part_identity &expect = {},
+					 std::string_view source = "calibration");
+
+// Write atomically and durably: a temp file in the same directory, fsync, rename
+// over `path`, fsync the directory. On failure the previous file is intact, the
+// temp file is gone and store_error says what failed.
+void save_calibration(const std::filesystem::path &path, const calibration &cal);
+
+[[nodiscard]] calibration load_calibration(const std::filesystem::path &path,
+					   const part_identity &expect);
+[[nodiscard]] calibration load_calibration(const std::filesystem::path &path,
+					   const std::string &expected_model,
+					   const std::string &expected_serial);
+
+} // namespace tilt

@@ -1,0 +1,445 @@
+// SPDX-License-Identifier: MIT
+#include "tilt/calibrate.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "least_squares.hpp"
+#include "tilt/error.hpp"
+#include "tilt/flip.hpp"
+#include "tilt/linearity.hpp"
+#include "tilt/six_position.hpp"
+#include "tilt/temperature.hpp"
+
+namespace tilt {
+
+calibration_method parse_calibration_method(std::string_view name)
+{
+	if (name == "auto")
+		return calibration_method::automatic;
+	if (name == "zero")
+		return calibration_method::zero;
+	if (name == "flip")
+		return calibration_method::flip;
+	if (name == "six-position")
+		return calibration_method::six_position;
+	throw calibration_error("unknown calibration method '" + std::string(name) +
+				"' (use auto, zero, flip or six-position)");
+}
+
+std::string to_string(calibration_method m)
+{
+	switch (m) {
+	case calibration_method::automatic:
+		return "auto";
+	case calibration_method::zero:
+		return "zero";
+	case calibration_method::flip:
+		return "flip";
+	case calibration_method::six_position:
+		break;
+	}
+	return "six-position";
+}
+
+std::vector<temperature_cluster> cluster_temperatures(const std::vector<capture_result> &captures,
+						      celsius tolerance)
+{
+	std::vector<std::size_t> order(captures.size());
+	for (std::size_t i = 0; i < order.size(); ++i)
+		order[i] = i;
+	std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+		return captures[a].temperature < captures[b].temperature;
+	});
+	// Greedy over the sorted temperatures: a point spans at most 2 × tolerance,
+	// so every member is within ± tolerance of the point's centre.
+	std::vector<temperature_cluster> out;
+	double first = 0.0;
+	for (std::size_t i : order) {
+		const double t = captures[i].temperature.value();
+		if (out.empty() || t - first > 2.0 * tolerance.value()) {
+			out.push_back({celsius(0.0), {}});
+			first = t;
+		}
+		out.back().members.push_back(i);
+	}
+	for (auto &c : out) {
+		double s = 0.0;
+		for (std::size_t i : c.members)
+			s += captures[i].temperature.value();
+		c.temperature = celsius(s / static_cast<double>(c.members.size()));
+	}
+	return out;
+}
+
+milli_g capture_residual_rms(const calibration &cal, const std::vector<capture_result> &captures)
+{
+	const unsigned n = std::min(cal.accel_axes, 3u);
+	double sq = 0.0;
+	std::size_t count = 0;
+	for (const auto &c : captures) {
+		const auto a = cal.apply(c.mean, c.temperature);
+		const auto e = c.where.expected();
+		for (unsigned i = 0; i < n; ++i) {
+			const double r = a[i].value() - e[i].value();
+			sq += r * r;
+			++count;
+		}
+	}
+	return milli_g(count ? 1000.0 * std::sqrt(sq / static_cast<double>(count)) : 0.0);
+}
+
+namespace {
+
+using kind = position::kind;
+constexpr char axis_name[] = {'x', 'y', 'z'};
+
+std::string fmt_g(double v)
+{
+	char buf[32];
+	std::snprintf(buf, sizeof buf, "%.3f", v);
+	return buf;
+}
+
+std::string fmt_temp(double v)
+{
+	char buf[32];
+	std::snprintf(buf, sizeof buf, "%.1f °C", v);
+	return buf;
+}
+
+std::string now_iso8601()
+{
+	const std::time_t t = std::time(nullptr);
+	std::tm tm{};
+	gmtime_r(&t, &tm);
+	char buf[32];
+	std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+	return buf;
+}
+
+// The captures of one temperature point, averaged per position. "level" is
+// the same orientation as "+z" and is merged into it.
+class point_view {
+public:
+	point_view(const std::vector<capture_result> &all, const temperature_cluster &c)
+		: temperature_(c.temperature)
+	{
+		std::map<std::string, std::pair<std::array<double, 3>, std::size_t>> sums;
+		for (std::size_t i : c.members) {
+			const auto &cap = all[i];
+			position p = cap.where;
+			if (p.where == kind::level)
+				p.where = kind::z_up;
+			names_.push_back(to_string(cap.where));
+			auto &[s, n] = sums[to_string(p)];
+			for (std::size_t k = 0; k < 3; ++k)
+				s[k] += cap.mean[k].value();
+			++n;
+			if (std::none_of(positions_.begin(), positions_.end(),
+					 [&](const position &q) { return q == p; }))
+				positions_.push_back(p);
+		}
+		for (const auto &p : positions_) {
+			const auto &[s, n] = sums[to_string(p)];
+			std::array<double, 3> m{};
+			for (std::size_t k = 0; k < 3; ++k)
+				m[k] = s[k] / static_cast<double>(n);
+			means_.push_back(m);
+		}
+		std::sort(names_.begin(), names_.end());
+		names_.erase(std::unique(names_.begin(), names_.end()), names_.end());
+	}
+
+	[[nodiscard]] std::optional<std::array<double, 3>> mean(kind k) const
+	{
+		for (std::size_t i = 0; i < positions_.size(); ++i)
+			if (positions_[i].where == k)
+				return means_[i];
+		return std::nullopt;
+	}
+	[[nodiscard]] const std::vector<position> &positions() const { return positions_; }
+	[[nodiscard]] const std::array<double, 3> &mean_at(std::size_t i) const { return means_[i]; }
+	[[nodiscard]] celsius temperature() const { return temperature_; }
+
+	[[nodiscard]] std::string have() const
+	{
+		std::string s;
+		for (const auto &n : names_)
+			s += (s.empty() ? "" : ", ") + n;
+		return s.empty() ? "nothing" : s;
+	}
+	[[nodiscard]] std::string where() const { return fmt_temp(temperature_.value()); }
+
+private:
+	celsius temperature_;
+	std::vector<position> positions_;
+	std::vector<std::array<double, 3>> means_;
+	std::vector<std::string> names_;
+};
+
+constexpr kind up_of[] = {kind::x_up, kind::y_up, kind::z_up};
+constexpr kind down_of[] = {kind::x_down, kind::y_down, kind::z_down};
+
+bool has_pair(const point_view &p, unsigned ax)
+{
+	return p.mean(up_of[ax]) && p.mean(down_of[ax]);
+}
+
+bool has_all_pairs(const point_view &p, unsigned n)
+{
+	for (unsigned i = 0; i < n; ++i)
+		if (!has_pair(p, i))
+			return false;
+	return true;
+}
+
+std::string pair_names(unsigned ax)
+{
+	const char c = axis_name[ax];
+	return std::string("+") + c + " and -" + c + (ax == 2 ? " (or level)" : "");
+}
+
+void check_orientations(const std::vector<capture_result> &captures, unsigned n, g_force tol)
+{
+	for (std::size_t i = 0; i < captures.size(); ++i) {
+		const auto &c = captures[i];
+		const auto e = c.where.expected();
+		for (unsigned k = 0; k < n; ++k) {
+			if (!std::isfinite(c.mean[k].value()))
+				throw calibration_error("capture " + std::to_string(i + 1) + " (" +
+							to_string(c.where) + ") holds no valid mean");
+			if (std::fabs(c.mean[k].value() - e[k].value()) > tol.value())
+				throw calibration_error(
+					"capture " + std::to_string(i + 1) + " labelled " +
+					to_string(c.where) + " reads " + fmt_g(c.mean[k].value()) +
+					" g on axis " + axis_name[k] + " where " +
+					fmt_g(e[k].value()) +
+					" g is expected: the part was not held in that position");
+		}
+	}
+}
+
+calibration_method choose_method(calibration_method asked, const point_view &ref, unsigned n)
+{
+	if (asked != calibration_method::automatic)
+		return asked;
+	if (n == 3 && has_all_pairs(ref, 3))
+		return calibration_method::six_position;
+	if (has_all_pairs(ref, n))
+		return calibration_method::flip;
+	if (ref.mean(kind::z_up))
+		return calibration_method::zero;
+	throw calibration_error("no calibration possible from the captures at " + ref.where() +
+				" (have: " + ref.have() + "): capture level for a zero-offset "
+				"calibration, or ±x, ±y" + (n == 3 ? ", ±z" : "") +
+				" for a flip calibration");
+}
+
+// Offset, gain and cross-axis at the reference point; sets the method's step.
+void calibrate_reference(calibration_method method, const point_view &ref, unsigned n,
+			 calibration &cal)
+{
+	switch (method) {
+	case calibration_method::automatic:
+	case calibration_method::zero: {
+		const auto level = ref.mean(kind::z_up);
+		if (!level)
+			throw calibration_error("zero calibration needs a level capture at " +
+						ref.where() + "; have: " + ref.have());
+		const auto off = zero_g_offsets({g_force((*level)[0]), g_force((*level)[1]),
+						 g_force((*level)[2])},
+						axis_z, n);
+		for (unsigned i = 0; i < n; ++i)
+			cal.axis[i].offset.c = off[i].value();
+		cal.steps |= step_zero;
+		return;
+	}
+	case calibration_method::flip:
+		for (unsigned i = 0; i < n; ++i) {
+			if (!has_pair(ref, i))
+				throw calibration_error(std::string("flip calibration of axis ") +
+							axis_name[i] + " needs captures at " +
+							pair_names(i) + " at " + ref.where() +
+							"; have: " + ref.have());
+			const auto f = flip_fit(g_force((*ref.mean(up_of[i]))[i]),
+						g_force((*ref.mean(down_of[i]))[i]));
+			cal.axis[i].offset.c = f.offset.value();
+			cal.axis[i].gain.c = f.gain;
+		}
+		cal.steps |= step_flip;
+		return;
+	case calibration_method::six_position:
+		break;
+	}
+	if (n != 3)
+		throw calibration_error("six-position calibration needs a 3-axis part; this one has " +
+					std::to_string(n) + " axes (use flip)");
+	std::vector<orientation_mean> obs;
+	for (std::size_t i = 0; i < ref.positions().size(); ++i) {
+		const auto &p = ref.positions()[i];
+		if (p.where == kind::angle)
+			continue; // nonlinearity is fitted separately, after W
+		const auto &m = ref.mean_at(i);
+		obs.push_back({{g_force(m[0]), g_force(m[1]), g_force(m[2])}, p.expected()});
+	}
+	for (unsigned i = 0; i < 3; ++i)
+		if (!has_pair(ref, i))
+			throw calibration_error(std::string("six-position calibration needs captures at "
+							    "+x, -x, +y, -y, +z (or level) and -z at ") +
+						ref.where() + "; missing " + pair_names(i) +
+						"; have: " + ref.have());
+	store_six_position(fit_six_position(obs), cal);
+	cal.steps |= step_six_position;
+}
+
+// Per-axis offset (and gain where a ±1 g pair exists) at a temperature point,
+// using the reference gain and cross-axis to know what each orientation should
+// read: raw = offset + gain · (C⁻¹ · expected).
+struct point_coefficients {
+	std::array<double, 3> offset{};
+	std::array<double, 3> gain{};
+	bool all_gains = true;
+};
+
+point_coefficients coefficients_at(const point_view &p, const calibration &ref, unsigned n)
+{
+	const auto inv = detail::inverse3(ref.cross_axis, 1e-6);
+	if (!inv)
+		throw calibration_error("the cross-axis matrix of the reference calibration is singular");
+	const matrix3 &ci = *inv;
+	point_coefficients pc;
+	bool any_plain = false;
+	for (const auto &q : p.positions())
+		any_plain = any_plain || q.where != kind::angle;
+	for (unsigned i = 0; i < n; ++i) {
+		const double g = ref.axis[i].gain.c;
+		if (has_pair(p, i)) {
+			const double up = (*p.mean(up_of[i]))[i];
+			const double down = (*p.mean(down_of[i]))[i];
+			pc.offset[i] = (up + down) / 2.0;
+			pc.gain[i] = (up - down) / 2.0 / ci[i][i];
+			continue;
+		}
+		pc.all_gains = false;
+		pc.gain[i] = g;
+		double s = 0.0;
+		std::size_t k = 0;
+		for (std::size_t j = 0; j < p.positions().size(); ++j) {
+			const auto &pos = p.positions()[j];
+			if (any_plain && pos.where == kind::angle)
+				continue;
+			const auto e = pos.expected();
+			double u = 0.0;
+			for (unsigned m = 0; m < 3; ++m)
+				u += ci[i][m] * e[m].value();
+			s += p.mean_at(j)[i] - g * u;
+			++k;
+		}
+		pc.offset[i] = s / static_cast<double>(k);
+	}
+	return pc;
+}
+
+void compensate_temperature(const std::vector<point_view> &points, std::size_t ref_index,
+			    unsigned n, calibration &cal)
+{
+	std::vector<point_coefficients> pcs;
+	bool gains = true;
+	for (std::size_t k = 0; k < points.size(); ++k) {
+		pcs.push_back(coefficients_at(points[k], cal, n));
+		gains = gains && pcs.back().all_gains;
+	}
+	// The reference point keeps what the method computed there.
+	for (unsigned i = 0; i < n; ++i) {
+		pcs[ref_index].offset[i] = cal.axis[i].offset.c;
+		pcs[ref_index].gain[i] = cal.axis[i].gain.c;
+	}
+	for (unsigned i = 0; i < n; ++i) {
+		std::vector<temperature_point> off, gain;
+		for (std::size_t k = 0; k < points.size(); ++k) {
+			off.push_back({points[k].temperature(), pcs[k].offset[i]});
+			gain.push_back({points[k].temperature(), pcs[k].gain[i]});
+		}
+		cal.axis[i].offset = fit_temperature(off, cal.reference_temperature).poly;
+		if (gains)
+			cal.axis[i].gain = fit_temperature(gain, cal.reference_temperature).poly;
+	}
+	cal.steps |= step_temp_offset;
+	if (gains && (cal.steps & (step_flip | step_six_position)))
+		cal.steps |= step_temp_gain;
+}
+
+void fit_linearity_axes(const std::vector<capture_result> &captures, unsigned n, calibration &cal)
+{
+	std::string why;
+	bool any = false;
+	const calibration base = cal;
+	for (unsigned i = 0; i < n; ++i) {
+		std::vector<linearity_point> pts;
+		for (const auto &c : captures) {
+			const auto a = base.apply(c.mean, c.temperature);
+			pts.push_back({a[i], c.where.expected()[i]});
+		}
+		try {
+			store_linearity(fit_linearity(pts), static_cast<axis>(i), cal);
+			any = true;
+		} catch (const calibration_error &e) {
+			why += std::string(why.empty() ? "" : "; ") + "axis " + axis_name[i] + ": " +
+			       e.what();
+		}
+	}
+	if (!any)
+		throw calibration_error("angle captures were given but no axis allows a linearity fit (" +
+					why + ")");
+	cal.steps |= step_linearity;
+}
+
+} // namespace
+
+calibration calibrate(const std::vector<capture_result> &captures, const calibrate_options &options)
+{
+	const unsigned n = std::min(options.accel_axes, 3u);
+	if (n < 1)
+		throw calibration_error("calibration needs a part with at least one accelerometer axis");
+	if (captures.empty())
+		throw calibration_error("no captures to calibrate from: capture at least level");
+	check_orientations(captures, n, options.orientation_tolerance);
+
+	const auto clusters = cluster_temperatures(captures, options.cluster_tolerance);
+	std::vector<point_view> points;
+	for (const auto &c : clusters)
+		points.emplace_back(captures, c);
+	std::size_t ref = 0;
+	for (std::size_t k = 1; k < points.size(); ++k)
+		if (std::fabs(points[k].temperature().value() - 25.0) <
+		    std::fabs(points[ref].temperature().value() - 25.0))
+			ref = k;
+
+	calibration cal;
+	cal.model = options.model;
+	cal.serial = options.serial;
+	cal.accel_axes = n;
+	cal.reference_temperature = points[ref].temperature();
+	for (const auto &p : points)
+		cal.temperature_points.push_back(p.temperature());
+
+	calibrate_reference(choose_method(options.method, points[ref], n), points[ref], n, cal);
+	if (points.size() >= 2)
+		compensate_temperature(points, ref, n, cal);
+	if (std::any_of(captures.begin(), captures.end(),
+			[](const capture_result &c) { return c.where.where == kind::angle; }))
+		fit_linearity_axes(captures, n, cal);
+
+	cal.residual_rms = capture_residual_rms(cal, captures);
+	cal.created = options.created.empty() ? now_iso8601() : options.created;
+	return cal;
+}
+
+} // namespace tilt

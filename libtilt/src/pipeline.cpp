@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: MIT
+#include "tilt/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tilt/inclination.hpp"
+#include "tilt/mount.hpp"
+
+namespace tilt {
+
+pipeline::pipeline(const pipeline_config &cfg, const calibration &cal)
+	: cfg_(cfg), cal_(cal), detector_(cfg.stationarity), window_(cfg.average_n),
+	  block_(cfg.average_n)
+{
+	cfg_.average_n = window_.capacity();
+}
+
+void pipeline::refresh_coefficients(double t)
+{
+	// calibration::apply() as an affine map at this temperature: the quadratics
+	// and the division by the gain run once per 0.05 °C, not once per sample.
+	const double dt = t - cal_.reference_temperature.value();
+	const unsigned n = std::min(cal_.accel_axes, 3u);
+	std::array<double, 3> off{};
+	std::array<double, 3> inv_gain{};
+	for (unsigned j = 0; j < n; ++j) {
+		off[j] = cal_.axis[j].offset(dt);
+		inv_gain[j] = 1.0 / cal_.axis[j].gain(dt);
+	}
+	for (unsigned i = 0; i < 3; ++i) {
+		double ti = 0.0;
+		for (unsigned j = 0; j < 3; ++j) {
+			m_[i][j] = i < n && j < n ? cal_.cross_axis[i][j] * inv_gain[j] : 0.0;
+			ti -= m_[i][j] * off[j];
+		}
+		t_[i] = ti;
+		k2_[i] = i < n ? cal_.axis[i].k2 : 0.0;
+		k3_[i] = i < n ? cal_.axis[i].k3 : 0.0;
+	}
+	linear_only_ = std::all_of(k2_.begin(), k2_.end(), [](double k) { return k == 0.0; }) &&
+		       std::all_of(k3_.begin(), k3_.end(), [](double k) { return k == 0.0; });
+	cached_t_ = t;
+	cached_ = true;
+}
+
+void pipeline::restart_mean()
+{
+	window_.reset();
+	block_.reset();
+}
+
+bool pipeline::push(const sample &s)
+{
+	const double temp = s.temperature.value();
+	if (!cached_ || std::fabs(temp - cached_t_) > cfg_.coefficient_step.value())
+		refresh_coefficients(temp);
+
+	const double x = s.accel[0].value();
+	const double y = s.accel[1].value();
+	const double z = s.accel[2].value();
+	std::array<double, 3> a;
+	for (std::size_t i = 0; i < 3; ++i)
+		a[i] = m_[i][0] * x + m_[i][1] * y + m_[i][2] * z + t_[i];
+	if (!linear_only_)
+		for (std::size_t i = 0; i < 3; ++i)
+			a[i] -= (k2_[i] + k3_[i] * a[i]) * a[i] * a[i];
+
+	// Both transitions restart the mean: a resting mean never holds a sample
+	// from the motion before it, a moving one none from the rest.
+	detector_.push(s);
+	if (detector_.changed())
+		restart_mean();
+
+	time_ = s.time;
+	temperature_ = temp;
+	yaw_rate_ = s.yaw_rate.value();
+	axes_ = s.accel_axes;
+	++samples_;
+	if (cfg_.mode == averaging_mode::block)
+		return block_.push(a);
+	window_.push(a);
+	return window_.full();
+}
+
+std::array<g_force, 3> pipeline::mean_accel() const
+{
+	std::array<double, 3> m{};
+	if (cfg_.mode == averaging_mode::block)
+		m = block_.blocks() ? block_.block() : block_.partial();
+	else
+		m = window_.mean();
+	return {g_force(m[0]), g_force(m[1]), g_force(m[2])};
+}
+
+reading pipeline::current_reading() const
+{
+	reading r;
+	if (samples_ == 0)
+		return r;
+	r.time = time_;
+	r.temperature = celsius(temperature_);
+	r.yaw_rate = deg_per_s(yaw_rate_);
+	r.stationary = detector_.stationary();
+
+	double var = 0.0;
+	const unsigned n = std::min(axes_, 3u);
+	if (cfg_.mode == averaging_mode::block) {
+		r.averaged = block_.blocks() ? block_.size() : block_.filling();
+		for (unsigned i = 0; i < n; ++i)
+			var = std::max(var, block_.noise(i).sample_rms * block_.noise(i).sample_rms);
+	} else {
+		r.averaged = window_.size();
+		for (unsigned i = 0; i < n; ++i)
+			var = std::max(var, window_.variance(i));
+	}
+	r.noise_rms = to_mg(g_force(std::sqrt(var)));
+	if (r.averaged == 0)
+		return r;
+
+	auto a = mean_accel();
+	bool saturated = false;
+	if (axes_ < 3) {
+		// A 2-axis part sits z up: the missing axis is what gravity leaves.
+		saturated = a[0].value() * a[0].value() + a[1].value() * a[1].value() >= 1.0;
+		a[2] = reconstruct_z(a[0], a[1]);
+	}
+	const attitude att = tri_axis_attitude(to_vehicle(cfg_.mount, a));
+	r.pitch = att.pitch;
+	r.roll = att.roll;
+	if (saturated || att.saturated) {
+		r.accuracy = degrees(90.0);
+		return r;
+	}
+	const degrees worst(std::max(std::fabs(att.pitch.value()), std::fabs(att.roll.value())));
+	r.accuracy = estimate_accuracy(cal_, r.noise_rms, r.averaged, r.temperature, worst,
+				       cfg_.accuracy)
+			     .accuracy;
+	return r;
+}
+
+void pipeline::set_calibration(const calibration &cal)
+{
+	cal_ = cal;
+	cached_ = false;
+	restart_mean();
+}
+
+void pipeline::set_mount(const matrix3 &mount)
+{
+	cfg_.mount = mount;
+}
+
+void pipeline::reset()
+{
+	restart_mean();
+	detector_.reset();
+	cached_ = false;
+	samples_ = 0;
+}
+
+} // namespace tilt

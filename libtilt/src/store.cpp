@@ -1,0 +1,558 @@
+// SPDX-License-Identifier: MIT
+#include "tilt/store.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tilt/error.hpp"
+
+namespace tilt {
+
+namespace {
+
+using json = nlohmann::json;
+using ordered_json = nlohmann::ordered_json;
+
+constexpr std::array<const char *, 3> axis_names{"x", "y", "z"};
+constexpr std::array<const char *, 3> quadratic_keys{"a", "b", "c"};
+constexpr std::array<const char *, 4> axis_keys{"offset_g", "gain", "k2", "k3"};
+constexpr std::array<const char *, 13> top_keys{
+	"format", "version", "model", "serial", "accel_axes", "steps",
+	"reference_temperature_c", "temperature_points_c", "axes", "cross_axis",
+	"residual_rms_mg", "created", "crc32"};
+
+// Plausibility limits. Wide enough for any real part, narrow enough that a value
+// written by a bug or a bit flip beyond the CRC's reach is caught.
+constexpr double t_lo = -60.0, t_hi = 150.0;         // °C, temperatures stored
+constexpr double t_use_lo = -40.0, t_use_hi = 105.0; // °C, where gain/offset must hold
+constexpr double gain_lo = 0.5, gain_hi = 2.0;
+constexpr double offset_max = 2.0;    // g: the part's range
+constexpr double linearity_max = 0.5; // k2, k3
+constexpr double cross_diag_lo = 0.5, cross_diag_hi = 2.0, cross_off_max = 0.5;
+constexpr double residual_max = 1000.0; // mg
+
+std::string fmt(double v)
+{
+	char buf[32];
+	std::snprintf(buf, sizeof(buf), "%.6g", v);
+	return buf;
+}
+
+std::string errno_text(int e)
+{
+	return std::strerror(e);
+}
+
+// Extremes of a quadratic of dT over the temperatures where it is used.
+std::array<double, 2> quadratic_range(const quadratic &q, double ref)
+{
+	const double d0 = t_use_lo - ref, d1 = t_use_hi - ref;
+	double lo = std::min(q(d0), q(d1)), hi = std::max(q(d0), q(d1));
+	if (q.a != 0.0) {
+		const double dv = -q.b / (2.0 * q.a);
+		if (dv > d0 && dv < d1) {
+			lo = std::min(lo, q(dv));
+			hi = std::max(hi, q(dv));
+		}
+	}
+	return {lo, hi};
+}
+
+void check_finite(double v, const std::string &field)
+{
+	if (!std::isfinite(v))
+		throw store_error("value out of range: " + field + " is not a finite number");
+}
+
+// Everything a calibration must satisfy to be used; the message names the field.
+void validate(const calibration &cal)
+{
+	auto out_of_range = [](const std::string &what) {
+		return store_error("value out of range: " + what);
+	};
+	if (cal.accel_axes != 2 && cal.accel_axes != 3)
+		throw out_of_range("accel_axes is " + std::to_string(cal.accel_axes) +
+				   " (must be 2 or 3)");
+	try {
+		if (steps_from_string(steps_to_string(cal.steps)) != cal.steps)
+			throw out_of_range("steps has unknown bits");
+	} catch (const calibration_error &e) {
+		throw out_of_range(std::string("steps: ") + e.what());
+	}
+	const double ref = cal.reference_temperature.value();
+	check_finite(ref, "reference_temperature_c");
+	if (ref < t_lo || ref > t_hi)
+		throw out_of_range("reference_temperature_c is " + fmt(ref) + " °C (expected " +
+				   fmt(t_lo) + "…" + fmt(t_hi) + ")");
+	for (std::size_t k = 0; k < cal.temperature_points.size(); ++k) {
+		const double t = cal.temperature_points[k].value();
+		const std::string f = "temperature_points_c[" + std::to_string(k) + "]";
+		check_finite(t, f);
+		if (t < t_lo || t > t_hi)
+			throw out_of_range(f + " is " + fmt(t) + " °C (expected " + fmt(t_lo) + "…" +
+					   fmt(t_hi) + ")");
+	}
+	for (std::size_t i = 0; i < 3; ++i) {
+		const auto &ax = cal.axis[i];
+		const std::string base = std::string("axes.") + axis_names[i] + ".";
+		for (std::size_t k = 0; k < 3; ++k) {
+			check_finite(std::array{ax.offset.a, ax.offset.b, ax.offset.c}[k],
+				     base + "offset_g." + quadratic_keys[k]);
+			check_finite(std::array{ax.gain.a, ax.gain.b, ax.gain.c}[k],
+				     base + "gain." + quadratic_keys[k]);
+		}
+		check_finite(ax.k2, base + "k2");
+		check_finite(ax.k3, base + "k3");
+		if (ax.gain.c <= 0.0)
+			throw out_of_range(base + "gain.c is " + fmt(ax.gain.c) + " (a gain must be > 0)");
+		const auto g = quadratic_range(ax.gain, ref);
+		if (g[0] < gain_lo || g[1] > gain_hi)
+			throw out_of_range(base + "gain spans " + fmt(g[0]) + "…" + fmt(g[1]) +
+					   " over -40…105 °C (expected within " + fmt(gain_lo) +
+					   "…" + fmt(gain_hi) + ")");
+		const auto o = quadratic_range(ax.offset, ref);
+		if (std::max(-o[0], o[1]) > offset_max)
+			throw out_of_range(base + "offset_g spans " + fmt(o[0]) + "…" + fmt(o[1]) +
+					   " g over -40…105 °C (beyond the ±2 g range)");
+		if (std::abs(ax.k2) > linearity_max || std::abs(ax.k3) > linearity_max)
+			throw out_of_range(base + "k2/k3 are " + fmt(ax.k2) + "/" + fmt(ax.k3) +
+					   " (expected |k| <= " + fmt(linearity_max) + ")");
+	}
+	for (std::size_t i = 0; i < 3; ++i) {
+		for (std::size_t j = 0; j < 3; ++j) {
+			const double v = cal.cross_axis[i][j];
+			const std::string f =
+				"cross_axis[" + std::to_string(i) + "][" + std::to_string(j) + "]";
+			check_finite(v, f);
+			if (i == j && (v < cross_diag_lo || v > cross_diag_hi))
+				throw out_of_range(f + " is " + fmt(v) + " (expected " +
+						   fmt(cross_diag_lo) + "…" + fmt(cross_diag_hi) + ")");
+			if (i != j && std::abs(v) > cross_off_max)
+				throw out_of_range(f + " is " + fmt(v) + " (expected |v| <= " +
+						   fmt(cross_off_max) + ")");
+		}
+	}
+	const double r = cal.residual_rms.value();
+	check_finite(r, "residual_rms_mg");
+	if (r < 0.0 || r > residual_max)
+		throw out_of_range("residual_rms_mg is " + fmt(r) + " (expected 0…" +
+				   fmt(residual_max) + ")");
+}
+
+std::string crc_hex(const std::string &canonical)
+{
+	const auto crc = crc32(0L, reinterpret_cast<const Bytef *>(canonical.data()),
+			       static_cast<uInt>(canonical.size()));
+	char buf[16];
+	std::snprintf(buf, sizeof(buf), "%08lx", static_cast<unsigned long>(crc));
+	return buf;
+}
+
+ordered_json quadratic_to_json(const quadratic &q)
+{
+	ordered_json j;
+	j["a"] = q.a;
+	j["b"] = q.b;
+	j["c"] = q.c;
+	return j;
+}
+
+// Typed access with messages that name the full field path.
+class reader {
+public:
+	[[nodiscard]] static const json &field(const json &obj, const char *key, const std::string &path)
+	{
+		const auto it = obj.find(key);
+		if (it == obj.end())
+			throw store_error("incomplete: field '" + path + key + "' is missing");
+		return *it;
+	}
+
+	[[nodiscard]] static std::string type_error(const std::string &field, const char *expected,
+						    const json &v)
+	{
+		return "incomplete: field '" + field + "' must be " + expected + ", found " +
+		       v.type_name();
+	}
+
+	[[nodiscard]] static double number(const json &obj, const char *key, const std::string &path)
+	{
+		const json &v = field(obj, key, path);
+		if (!v.is_number())
+			throw store_error(type_error(path + key, "a number", v));
+		const double d = v.get<double>();
+		check_finite(d, path + key);
+		return d;
+	}
+
+	[[nodiscard]] static std::string string(const json &obj, const char *key, const std::string &path)
+	{
+		const json &v = field(obj, key, path);
+		if (!v.is_string())
+			throw store_error(type_error(path + key, "a string", v));
+		return v.get<std::string>();
+	}
+
+	[[nodiscard]] static const json &object(const json &obj, const char *key, const std::string &path)
+	{
+		const json &v = field(obj, key, path);
+		if (!v.is_object())
+			throw store_error(type_error(path + key, "an object", v));
+		return v;
+	}
+
+	[[nodiscard]] static const json &array(const json &obj, const char *key, const std::string &path)
+	{
+		const json &v = field(obj, key, path);
+		if (!v.is_array())
+			throw store_error(type_error(path + key, "an array", v));
+		return v;
+	}
+
+	template <std::size_t N>
+	static void only_known(const json &obj, const std::array<const char *, N> &known,
+			       const std::string &path)
+	{
+		for (const auto &[k, v] : obj.items()) {
+			if (std::none_of(known.begin(), known.end(),
+					 [&](const char *name) { return k == name; }))
+				throw store_error("unknown field '" + path + k +
+						  "' (not part of format version " +
+						  std::to_string(calibration_format_version) + ")");
+		}
+	}
+
+	[[nodiscard]] static quadratic quad(const json &obj, const char *key, const std::string &path)
+	{
+		const json &q = object(obj, key, path);
+		const std::string p = path + key + ".";
+		only_known(q, quadratic_keys, p);
+		return {number(q, "a", p), number(q, "b", p), number(q, "c", p)};
+	}
+};
+
+std::string position_text(std::string_view text, std::size_t byte)
+{
+	std::size_t line = 1, col = 1;
+	for (std::size_t k = 0; k < byte && k < text.size(); ++k) {
+		if (text[k] == '\n') {
+			++line;
+			col = 1;
+		} else {
+			++col;
+		}
+	}
+	return "line " + std::to_string(line) + ", column " + std::to_string(col) + " (byte " +
+	       std::to_string(byte) + ")";
+}
+
+calibration parse_checked(std::string_view text, const part_identity &expect)
+{
+	if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
+		throw store_error("file is empty");
+
+	json doc;
+	try {
+		doc = json::parse(text.begin(), text.end());
+	} catch (const json::parse_error &e) {
+		// nlohmann reports the byte after the one that failed; at or past the end
+		// means the text stopped early (a torn or truncated write).
+		const std::size_t at = e.byte > 0 ? e.byte - 1 : 0;
+		const bool truncated = at + 1 >= text.size();
+		std::string what = e.what();
+		const auto colon = what.find(": ");
+		const auto detail = colon == std::string::npos ? what : what.substr(colon + 2);
+		throw store_error(std::string(truncated ? "truncated JSON" : "invalid JSON") + " at " +
+				  position_text(text, at) + ": " + detail);
+	}
+	if (!doc.is_object())
+		throw store_error(std::string("not a calibration: the JSON is ") + doc.type_name() +
+				  ", expected an object with \"format\": \"" +
+				  std::string(calibration_format_tag) + "\"");
+
+	const auto fmt_it = doc.find("format");
+	if (fmt_it == doc.end() || !fmt_it->is_string() || *fmt_it != calibration_format_tag)
+		throw store_error("wrong format tag: expected \"format\": \"" +
+				  std::string(calibration_format_tag) + "\", found " +
+				  (fmt_it == doc.end() ? std::string("none") : fmt_it->dump()));
+
+	const json &ver = reader::field(doc, "version", "");
+	if (!ver.is_number_integer())
+		throw store_error(reader::type_error("version", "an integer", ver));
+	if (ver.get<long long>() != calibration_format_version)
+		throw store_error("unsupported version " + ver.dump() + " (supported: " +
+				  std::to_string(calibration_format_version) + ")");
+
+	const std::string stored = reader::string(doc, "crc32", "");
+	json body = doc;
+	body.erase("crc32");
+	const std::string computed = crc_hex(body.dump());
+	if (stored != computed)
+		throw store_error("checksum mismatch: stored crc32 " + stored + ", computed " +
+				  computed + " (the file was modified or damaged)");
+
+	reader::only_known(doc, top_keys, "");
+	calibration cal;
+	cal.model = reader::string(doc, "model", "");
+	cal.serial = reader::string(doc, "serial", "");
+	if (expect.model && *expect.model != cal.model)
+		throw store_error("wrong part: calibration is for model '" + cal.model +
+				  "', expected '" + *expect.model + "'");
+	if (expect.serial && !cal.serial.empty() && *expect.serial != cal.serial)
+		throw store_error("wrong part: calibration is for serial '" + cal.serial +
+				  "', expected '" + *expect.serial + "'");
+
+	const json &axes_n = reader::field(doc, "accel_axes", "");
+	if (!axes_n.is_number_integer())
+		throw store_error(reader::type_error("accel_axes", "an integer", axes_n));
+	const long long n = axes_n.get<long long>();
+	if (n != 2 && n != 3)
+		throw store_error("value out of range: accel_axes is " + axes_n.dump() +
+				  " (must be 2 or 3)");
+	cal.accel_axes = static_cast<unsigned>(n);
+
+	try {
+		cal.steps = steps_from_string(reader::string(doc, "steps", ""));
+	} catch (const calibration_error &e) {
+		throw store_error(std::string("value out of range: steps: ") + e.what());
+	}
+	cal.reference_temperature = celsius(reader::number(doc, "reference_temperature_c", ""));
+	const json &points = reader::array(doc, "temperature_points_c", "");
+	for (std::size_t k = 0; k < points.size(); ++k) {
+		if (!points[k].is_number())
+			throw store_error(reader::type_error("temperature_points_c[" +
+								     std::to_string(k) + "]",
+							     "a number", points[k]));
+		cal.temperature_points.emplace_back(points[k].get<double>());
+	}
+
+	const json &axes = reader::object(doc, "axes", "");
+	reader::only_known(axes, axis_names, "axes.");
+	for (std::size_t i = 0; i < 3; ++i) {
+		const json &ax = reader::object(axes, axis_names[i], "axes.");
+		const std::string p = std::string("axes.") + axis_names[i] + ".";
+		reader::only_known(ax, axis_keys, p);
+		cal.axis[i].offset = reader::quad(ax, "offset_g", p);
+		cal.axis[i].gain = reader::quad(ax, "gain", p);
+		cal.axis[i].k2 = reader::number(ax, "k2", p);
+		cal.axis[i].k3 = reader::number(ax, "k3", p);
+	}
+
+	const json &cross = reader::array(doc, "cross_axis", "");
+	if (cross.size() != 3)
+		throw store_error("incomplete: field 'cross_axis' must be a 3×3 array, found " +
+				  std::to_string(cross.size()) + " rows");
+	for (std::size_t i = 0; i < 3; ++i) {
+		const std::string row = "cross_axis[" + std::to_string(i) + "]";
+		if (!cross[i].is_array() || cross[i].size() != 3)
+			throw store_error("incomplete: field '" + row + "' must be an array of 3 numbers");
+		for (std::size_t j = 0; j < 3; ++j) {
+			if (!cross[i][j].is_number())
+				throw store_error(reader::type_error(row + "[" + std::to_string(j) + "]",
+								     "a number", cross[i][j]));
+			cal.cross_axis[i][j] = cross[i][j].get<double>();
+		}
+	}
+	cal.residual_rms = milli_g(reader::number(doc, "residual_rms_mg", ""));
+	cal.created = reader::string(doc, "created", "");
+
+	validate(cal);
+	return cal;
+}
+
+// Owns a file descriptor.
+class unique_fd {
+public:
+	explicit unique_fd(int fd = -1) : fd_(fd) {}
+	~unique_fd() { reset(); }
+	unique_fd(const unique_fd &) = delete;
+	unique_fd &operator=(const unique_fd &) = delete;
+	[[nodiscard]] int get() const { return fd_; }
+	// Close now and report close's error (a delayed write error shows up here).
+	int close()
+	{
+		const int r = fd_ >= 0 ? ::close(fd_) : 0;
+		fd_ = -1;
+		return r;
+	}
+	void reset()
+	{
+		if (fd_ >= 0)
+			::close(fd_);
+		fd_ = -1;
+	}
+
+private:
+	int fd_;
+};
+
+// A temp file that is removed unless it was renamed into place.
+class temp_file {
+public:
+	explicit temp_file(std::string path) : path_(std::move(path)) {}
+	~temp_file()
+	{
+		if (!path_.empty())
+			::unlink(path_.c_str());
+	}
+	temp_file(const temp_file &) = delete;
+	temp_file &operator=(const temp_file &) = delete;
+	[[nodiscard]] const std::string &path() const { return path_; }
+	void release() { path_.clear(); }
+
+private:
+	std::string path_;
+};
+
+std::string read_file(const std::filesystem::path &path)
+{
+	const unique_fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+	if (fd.get() < 0) {
+		const int e = errno;
+		if (e == ENOENT)
+			throw store_error("calibration file " + path.string() +
+					  " does not exist (the part is not calibrated)");
+		throw store_error("cannot open calibration file " + path.string() + ": " +
+				  errno_text(e));
+	}
+	std::string text;
+	char buf[4096];
+	for (;;) {
+		const ssize_t r = ::read(fd.get(), buf, sizeof(buf));
+		if (r < 0) {
+			if (errno == EINTR)
+				continue;
+			throw store_error("cannot read calibration file " + path.string() + ": " +
+					  errno_text(errno));
+		}
+		if (r == 0)
+			break;
+		text.append(buf, static_cast<std::size_t>(r));
+	}
+	return text;
+}
+
+} // namespace
+
+std::string to_json_text(const calibration &cal)
+{
+	try {
+		validate(cal);
+	} catch (const store_error &e) {
+		throw store_error(std::string("refusing to store the calibration: ") + e.what());
+	}
+	ordered_json doc;
+	doc["format"] = calibration_format_tag;
+	doc["version"] = calibration_format_version;
+	doc["model"] = cal.model;
+	doc["serial"] = cal.serial;
+	doc["accel_axes"] = cal.accel_axes;
+	doc["steps"] = steps_to_string(cal.steps);
+	doc["reference_temperature_c"] = cal.reference_temperature.value();
+	ordered_json points = ordered_json::array();
+	for (const auto &t : cal.temperature_points)
+		points.push_back(t.value());
+	doc["temperature_points_c"] = points;
+	ordered_json axes;
+	for (std::size_t i = 0; i < 3; ++i) {
+		ordered_json ax;
+		ax["offset_g"] = quadratic_to_json(cal.axis[i].offset);
+		ax["gain"] = quadratic_to_json(cal.axis[i].gain);
+		ax["k2"] = cal.axis[i].k2;
+		ax["k3"] = cal.axis[i].k3;
+		axes[axis_names[i]] = ax;
+	}
+	doc["axes"] = axes;
+	ordered_json cross = ordered_json::array();
+	for (const auto &row : cal.cross_axis)
+		cross.push_back(ordered_json(row));
+	doc["cross_axis"] = cross;
+	doc["residual_rms_mg"] = cal.residual_rms.value();
+	doc["created"] = cal.created;
+	try {
+		// The checksum covers the sorted-key form the reader rebuilds, so it does
+		// not depend on the order of keys on disk.
+		doc["crc32"] = crc_hex(json::parse(doc.dump()).dump());
+		return doc.dump(1, '\t') + "\n";
+	} catch (const json::exception &e) {
+		throw store_error(std::string("refusing to store the calibration: ") + e.what());
+	}
+}
+
+calibration from_json_text(std::string_view text, const part_identity &expect,
+			   std::string_view source)
+{
+	try {
+		return parse_checked(text, expect);
+	} catch (const store_error &e) {
+		throw store_error(std::string(source) + ": " + e.what());
+	}
+}
+
+void save_calibration(const std::filesystem::path &path, const calibration &cal)
+{
+	const std::string text = to_json_text(cal);
+	const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+	const std::string where = "cannot save calibration to " + path.string();
+
+	std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+	unique_fd fd(::mkostemp(tmpl.data(), O_CLOEXEC));
+	if (fd.get() < 0)
+		throw store_error(where + ": cannot create a temp file in " + dir.string() + ": " +
+				  errno_text(errno));
+	temp_file tmp(tmpl);
+
+	if (::fchmod(fd.get(), 0644) < 0)
+		throw store_error(where + ": fchmod: " + errno_text(errno));
+	std::size_t done = 0;
+	while (done < text.size()) {
+		const ssize_t w = ::write(fd.get(), text.data() + done, text.size() - done);
+		if (w < 0) {
+			if (errno == EINTR)
+				continue;
+			throw store_error(where + ": write: " + errno_text(errno));
+		}
+		done += static_cast<std::size_t>(w);
+	}
+	// Data on disk before the rename makes it visible: otherwise a power loss can
+	// leave the new name pointing at an empty file.
+	if (::fsync(fd.get()) < 0)
+		throw store_error(where + ": fsync: " + errno_text(errno));
+	if (fd.close() < 0)
+		throw store_error(where + ": close: " + errno_text(errno));
+	if (::rename(tmp.path().c_str(), path.c_str()) < 0)
+		throw store_error(where + ": rename: " + errno_text(errno));
+	tmp.release();
+
+	// The rename itself is durable only once the directory is synced.
+	const unique_fd dfd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+	if (dfd.get() < 0 || ::fsync(dfd.get()) < 0)
+		throw store_error(where + ": the file is in place but syncing " + dir.string() +
+				  " failed: " + errno_text(errno));
+}
+
+calibration load_calibration(const std::filesystem::path &path, const part_identity &expect)
+{
+	const std::string text = read_file(path);
+	return from_json_text(text, expect, path.string());
+}
+
+calibration load_calibration(const std::filesystem::path &path, const std::string &expected_model,
+			     const std::string &expected_serial)
+{
+	return load_calibration(path, part_identity{expected_model, expected_serial});
+}
+
+} // namespace tilt

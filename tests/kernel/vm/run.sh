@@ -1,0 +1,240 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# make test-kernel: build the driver and the chip emulator for Debian's 6.1 and
+# 6.12 kernels, boot each kernel under QEMU with the host's root as the guest's
+# (read-only, 9p), run tests/kernel/guest/run-guest.sh inside, and judge the
+# guest's results and kernel log.
+#
+# Environment: TILT_KERNELS="61 612" (which to run), TILT_VM_TIMEOUT (s per
+# boot, default 300), TILT_VM_PARALLEL=1 (boot both at once; off by default
+# because the 1 kHz capture checks want the CPU), TILT_GUEST_SUITES (glob of
+# suite names to run, default all).
+set -uo pipefail
+
+START=$(date +%s)
+ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
+VM_DIR=$ROOT/tests/kernel/vm
+OUT_BASE=$ROOT/build/kernel
+TIMEOUT=${TILT_VM_TIMEOUT:-300}
+KERNELS=${TILT_KERNELS:-61 612}
+
+say() { echo "test-kernel: $*"; }
+die() {
+	echo "test-kernel: error: $*" >&2
+	echo "test-kernel: wall time $(($(date +%s) - START)) s" >&2
+	exit 1
+}
+
+for tool in qemu-system-x86_64 cpio gzip xz gcc make modprobe depmod timeout; do
+	command -v "$tool" >/dev/null || die "$tool is missing: run 'make deps'"
+done
+BUSYBOX=/bin/busybox
+[ -x "$BUSYBOX" ] && "$BUSYBOX" --list | grep -qx insmod ||
+	die "static busybox missing at $BUSYBOX: run 'make deps' (busybox-static)"
+file -L "$BUSYBOX" 2>/dev/null | grep -q 'statically linked' ||
+	die "$BUSYBOX is not the static busybox: run 'make deps' (busybox-static)"
+
+KV=$(bash "$ROOT/scripts/kernels.sh" headers images) || die "scripts/kernels.sh failed"
+eval "$KV"
+
+# Sources are copied per kernel, so the two Kbuild runs never share objects.
+# Output: make's log; returns make's status.
+build_module() { # build_module <src> <dst> <kdir> <log>
+	local src=$1 dst=$2 kdir=$3 log=$4
+	rm -rf "$dst"
+	mkdir -p "$dst"
+	[ -f "$src/Makefile" ] || [ -f "$src/Kbuild" ] || {
+		echo "no Makefile/Kbuild in $src" >"$log"
+		return 1
+	}
+	cp -a "$src/." "$dst/"
+	# Objects copied from a developer's in-tree build must not leak in.
+	make -s -C "$dst" KDIR="$kdir" clean >/dev/null 2>&1
+	make -C "$dst" KDIR="$kdir" >"$log" 2>&1
+}
+
+# The modules /init loads before it can reach the host root, in dependency order,
+# decompressed for busybox insmod.
+initramfs_modules() { # initramfs_modules <imagebase> <kver> <dir>
+	local base=$1 kver=$2 dir=$3 m line f n
+	local -A seen=()
+	mkdir -p "$dir/modules"
+	: >"$dir/modules.order"
+	for m in virtio_pci 9pnet_virtio 9p; do
+		while read -r line; do
+			case $line in
+			insmod\ *) ;;
+			*) continue ;; # "builtin X": nothing to load
+			esac
+			f=${line#insmod }
+			f=${f%% *}
+			n=$(basename "$f")
+			n=${n%.xz}
+			[ -n "${seen[$n]:-}" ] && continue
+			seen[$n]=1
+			case $f in
+			*.xz) xz -dc "$f" >"$dir/modules/$n" ;;
+			*) cp "$f" "$dir/modules/$n" ;;
+			esac
+			echo "$n" >>"$dir/modules.order"
+		done < <(modprobe -d "$base" -S "$kver" --show-depends "$m")
+	done
+}
+
+# Prepare everything one kernel's boot needs under $OUT_BASE/<kver>.
+prepare() { # prepare <tag>
+	local tag=$1
+	local kver_var=KVER_$tag moddir_var=MODDIR_$tag
+	local kver=${!kver_var} moddir=${!moddir_var}
+	local out=$OUT_BASE/$kver kdir=/lib/modules/$kver/build
+	local base=${moddir%/lib/modules/*}
+	mkdir -p "$out"
+	rm -rf "$out/results" "$out/initramfs"
+	mkdir -p "$out/results" "$out/initramfs"
+
+	local st=ok
+	build_module "$ROOT/driver" "$out/driver" "$kdir" "$out/driver-build.log" || st=failed
+	echo "$st" >"$out/driver-build.status"
+	st=ok
+	build_module "$ROOT/tests/kernel/emulator" "$out/emulator" "$kdir" "$out/emulator-build.log" || st=failed
+	echo "$st" >"$out/emulator-build.status"
+
+	local ir=$out/initramfs
+	mkdir -p "$ir/bin" "$ir/proc" "$ir/sys" "$ir/dev" "$ir/newroot"
+	cp "$BUSYBOX" "$ir/bin/busybox"
+	install -m 0755 "$VM_DIR/init.sh" "$ir/init"
+	initramfs_modules "$base" "$kver" "$ir"
+	{
+		echo "TILT_ROOT='$ROOT'"
+		echo "TILT_KVER='$kver'"
+		echo "TILT_MODDIR='$moddir'"
+		echo "TILT_OUT='$out'"
+		echo "TILT_TOOLS='$OUT_BASE/tools'"
+		echo "TILT_RESULTS='$out/results'"
+		echo "TILT_GUEST_SUITES='${TILT_GUEST_SUITES:-*}'"
+	} >"$ir/tilt.env"
+	(cd "$ir" && find . -print0 | cpio --null -o -H newc --quiet | gzip -1) >"$out/initrd.gz"
+}
+
+boot() { # boot <tag>
+	local tag=$1
+	local kver_var=KVER_$tag vmlinuz_var=VMLINUZ_$tag
+	local kver=${!kver_var} vmlinuz=${!vmlinuz_var}
+	local out=$OUT_BASE/$kver
+	local t0
+	t0=$(date +%s)
+	# loglevel=5 after quiet: warnings reach the serial log too, so a guest that
+	# dies before saving dmesg still leaves its oops behind. watchdog_thresh=60:
+	# software emulation on a busy host starves the guest for tens of seconds,
+	# which the default 20 s soft-lockup detector reports as a lockup.
+	timeout --foreground -k 5 "$TIMEOUT" qemu-system-x86_64 \
+		-m 512 -smp 1 -nographic -no-reboot -nic none \
+		-kernel "$vmlinuz" -initrd "$out/initrd.gz" \
+		-append "console=ttyS0 quiet loglevel=5 panic=-1 watchdog_thresh=60" \
+		-virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
+		-virtfs "local,path=$out/results,mount_tag=results,security_model=none" \
+		</dev/null >"$out/console.log" 2>&1
+	echo $? >"$out/qemu.rc"
+	echo $(($(date +%s) - t0)) >"$out/boot.seconds"
+}
+
+# Kernel log lines that mean the kernel itself went wrong.
+BAD_LOG='WARNING:|BUG:|Oops|possible circular locking|possible recursive locking|INFO: task|general protection fault|Call Trace|Kernel panic|UBSAN:|kernel BUG|refcount_t:|list_add corruption|list_del corruption|scheduling while atomic|sleeping function called from invalid context'
+
+TOTAL_PASS=0
+TOTAL_FAIL=0
+SUMMARY=()
+
+judge() { # judge <tag>
+	local tag=$1
+	local kver_var=KVER_$tag
+	local kver=${!kver_var}
+	local out=$OUT_BASE/$kver
+	local res=$out/results
+	local fail=0 pass=0 nfail=0 reasons=() line
+
+	for part in driver emulator; do
+		if [ "$(cat "$out/$part-build.status")" != ok ]; then
+			reasons+=("$part build failed")
+			say "[$kver] $part build failed:"
+			tail -n 30 "$out/$part-build.log" | sed "s/^/  [$kver] /"
+		fi
+	done
+	local rc
+	rc=$(cat "$out/qemu.rc")
+	[ "$rc" = 124 ] || [ "$rc" = 137 ] && reasons+=("VM timed out after ${TIMEOUT} s")
+	if [ ! -s "$res/result.txt" ]; then
+		reasons+=("no result file from the guest")
+		say "[$kver] last console lines:"
+		tail -n 40 "$out/console.log" | sed "s/^/  [$kver] /"
+	else
+		grep -E '^not ok' "$res/result.txt" | sed "s/^/  [$kver] /"
+		pass=$(grep -c '^ok ' "$res/result.txt")
+		nfail=$(grep -c '^not ok' "$res/result.txt")
+		grep -qE '^[0-9]+ passed, [0-9]+ failed$' "$res/result.txt" ||
+			reasons+=("guest did not finish (no summary line)")
+		[ "$nfail" -eq 0 ] || reasons+=("$nfail guest checks failed")
+		[ "$pass" -gt 0 ] || reasons+=("no guest check passed")
+	fi
+	[ -s "$res/dmesg.txt" ] || reasons+=("no kernel log from the guest")
+	local bad
+	bad=$(cat "$res/dmesg.txt" "$out/console.log" 2>/dev/null | grep -E "$BAD_LOG" | sort -u)
+	if [ -n "$bad" ]; then
+		reasons+=("kernel log reports problems")
+		say "[$kver] offending kernel log lines:"
+		echo "$bad" | head -n 40 | sed "s/^/  [$kver] /"
+	fi
+
+	TOTAL_PASS=$((TOTAL_PASS + pass))
+	TOTAL_FAIL=$((TOTAL_FAIL + nfail))
+	local verdict=PASS
+	if [ ${#reasons[@]} -gt 0 ]; then
+		verdict=FAIL
+		fail=1
+		# A harness-level failure counts once even when the checks passed.
+		[ "$nfail" -gt 0 ] || TOTAL_FAIL=$((TOTAL_FAIL + 1))
+	fi
+	local why=""
+	[ ${#reasons[@]} -eq 0 ] || why=" ($(IFS=';'; echo "${reasons[*]}" | sed 's/;/; /g'))"
+	SUMMARY+=("$verdict $kver: $pass passed, $nfail failed, boot $(cat "$out/boot.seconds") s$why")
+	return $fail
+}
+
+mkdir -p "$OUT_BASE/tools"
+gcc -O2 -Wall -Wextra -Werror -o "$OUT_BASE/tools/capture-check" \
+	"$ROOT/tests/kernel/guest/capture-check.c" -lm ||
+	die "building tests/kernel/guest/capture-check.c failed"
+
+for tag in $KERNELS; do
+	kv=KVER_$tag
+	[ -n "${!kv:-}" ] || die "unknown kernel tag '$tag' (61, 612)"
+	say "preparing ${!kv}"
+	prepare "$tag"
+done
+
+if [ "${TILT_VM_PARALLEL:-0}" = 1 ]; then
+	for tag in $KERNELS; do
+		kv=KVER_$tag
+		say "booting ${!kv}"
+		boot "$tag" &
+	done
+	wait
+else
+	for tag in $KERNELS; do
+		kv=KVER_$tag
+		say "booting ${!kv}"
+		boot "$tag"
+	done
+fi
+
+status=0
+for tag in $KERNELS; do
+	judge "$tag" || status=1
+done
+for s in "${SUMMARY[@]}"; do
+	say "$s"
+done
+say "logs in $OUT_BASE/<kver>/{console.log,results/}"
+say "$TOTAL_PASS passed, $TOTAL_FAIL failed"
+say "wall time $(($(date +%s) - START)) s"
+exit $status

@@ -1,0 +1,396 @@
+// SPDX-License-Identifier: MIT
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <sys/resource.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tilt/error.hpp"
+#include "tilt/store.hpp"
+
+using namespace tilt;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+calibration sample_calibration()
+{
+	calibration c;
+	c.model = "adxc1501";
+	c.serial = "4711";
+	c.accel_axes = 3;
+	c.steps = step_flip | step_temp_offset | step_linearity;
+	c.reference_temperature = celsius(24.5);
+	c.temperature_points = {celsius(-40.0), celsius(24.5), celsius(105.0)};
+	c.axis[0].offset = {1.25e-6, -3.0e-5, 0.0131};
+	c.axis[0].gain = {0.0, 1.0 / 3.0e5, 1.0273};
+	c.axis[0].k2 = 0.0012;
+	c.axis[0].k3 = -0.0031;
+	c.axis[1].offset = {0.0, 0.0, -0.0077};
+	c.axis[1].gain = {0.0, 0.0, 0.9811};
+	c.axis[2].offset = {0.0, 0.0, 0.1 + 0.2}; // not exactly 0.3: must survive as is
+	c.cross_axis[0][1] = 0.0021;
+	c.cross_axis[2][0] = -0.0009;
+	c.residual_rms = milli_g(0.42);
+	c.created = "2024-05-01T12:00:00Z";
+	return c;
+}
+
+class temp_dir {
+public:
+	temp_dir()
+	{
+		std::string tmpl = (fs::temp_directory_path() / "tilt-store-XXXXXX").string();
+		if (!::mkdtemp(tmpl.data()))
+			throw std::runtime_error("mkdtemp");
+		path_ = tmpl;
+	}
+	~temp_dir()
+	{
+		std::error_code ec;
+		fs::permissions(path_, fs::perms::owner_all, ec);
+		fs::remove_all(path_, ec);
+	}
+	[[nodiscard]] const fs::path &path() const { return path_; }
+	[[nodiscard]] std::vector<std::string> entries() const
+	{
+		std::vector<std::string> out;
+		for (const auto &e : fs::directory_iterator(path_))
+			out.push_back(e.path().filename().string());
+		return out;
+	}
+
+private:
+	fs::path path_;
+};
+
+std::string slurp(const fs::path &p)
+{
+	std::ifstream in(p);
+	std::stringstream ss;
+	ss << in.rdbuf();
+	return ss.str();
+}
+
+void spit(const fs::path &p, const std::string &text)
+{
+	std::ofstream(p, std::ios::trunc) << text;
+}
+
+// A valid file's JSON with one edit and a checksum that matches again: the
+// checks behind the CRC get their turn.
+std::string edited(const std::function<void(nlohmann::json &)> &edit)
+{
+	auto j = nlohmann::json::parse(to_json_text(sample_calibration()));
+	j.erase("crc32");
+	edit(j);
+	const std::string canonical = j.dump();
+	char crc[16];
+	std::snprintf(crc, sizeof(crc), "%08lx",
+		      crc32(0L, reinterpret_cast<const Bytef *>(canonical.data()),
+			    static_cast<uInt>(canonical.size())));
+	j["crc32"] = crc;
+	return j.dump(1, '\t');
+}
+
+std::string refusal(const std::string &text, const part_identity &expect = {})
+{
+	try {
+		(void)from_json_text(text, expect, "cal.json");
+	} catch (const store_error &e) {
+		return e.what();
+	}
+	return "accepted";
+}
+
+} // namespace
+
+TEST(Store, RoundTripIsExact)
+{
+	const calibration c = sample_calibration();
+	const std::string text = to_json_text(c);
+	EXPECT_EQ(from_json_text(text), c);
+	EXPECT_EQ(to_json_text(from_json_text(text)), text);
+
+	temp_dir d;
+	const fs::path p = d.path() / "adxc1501-4711.json";
+	save_calibration(p, c);
+	EXPECT_EQ(load_calibration(p, "adxc1501", "4711"), c);
+	EXPECT_EQ(slurp(p), text);
+	EXPECT_EQ(fs::status(p).permissions() & fs::perms::all,
+		  fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+			  fs::perms::others_read);
+
+	calibration two_axis;
+	two_axis.model = "adxc1500";
+	two_axis.accel_axes = 2;
+	EXPECT_EQ(from_json_text(to_json_text(two_axis)), two_axis);
+}
+
+TEST(Store, FileLayoutIsTheDocumentedOne)
+{
+	const auto j = nlohmann::ordered_json::parse(to_json_text(sample_calibration()));
+	EXPECT_EQ(j.begin().key(), "format");
+	EXPECT_EQ(j["format"], "tilt-calibration");
+	EXPECT_EQ(j["version"], 1);
+	EXPECT_EQ(j["steps"], "flip+temp-offset+linearity");
+	EXPECT_EQ(j["axes"]["x"]["gain"]["c"], 1.0273);
+	EXPECT_EQ(j["cross_axis"][0][1], 0.0021);
+	EXPECT_EQ(j["residual_rms_mg"], 0.42);
+	EXPECT_EQ(j["crc32"].get<std::string>().size(), 8u);
+	EXPECT_EQ((--j.end()).key(), "crc32");
+}
+
+TEST(Store, MissingAndEmptyFilesAreRefused)
+{
+	temp_dir d;
+	try {
+		(void)load_calibration(d.path() / "none.json", "adxc1501", "1");
+		FAIL() << "a missing file was accepted";
+	} catch (const store_error &e) {
+		EXPECT_THAT(e.what(), HasSubstr("does not exist"));
+		EXPECT_THAT(e.what(), HasSubstr("none.json"));
+	}
+	spit(d.path() / "empty.json", "");
+	try {
+		(void)load_calibration(d.path() / "empty.json", "adxc1501", "1");
+		FAIL() << "an empty file was accepted";
+	} catch (const store_error &e) {
+		EXPECT_THAT(e.what(), HasSubstr("empty.json: file is empty"));
+	}
+	EXPECT_THAT(refusal("  \n"), HasSubstr("file is empty"));
+}
+
+TEST(Store, TruncatedAndInvalidJsonNameThePosition)
+{
+	const std::string text = to_json_text(sample_calibration());
+	const std::string cut = refusal(text.substr(0, text.size() / 2));
+	EXPECT_THAT(cut, HasSubstr("truncated JSON at line"));
+	EXPECT_THAT(cut, HasSubstr("cal.json"));
+
+	std::string bad = text;
+	bad.insert(bad.find("\"model\""), "@");
+	const std::string msg = refusal(bad);
+	EXPECT_THAT(msg, HasSubstr("invalid JSON at line 4, column 2"));
+
+	EXPECT_THAT(refusal("[1, 2]"), HasSubstr("not a calibration: the JSON is array"));
+}
+
+TEST(Store, FormatVersionAndChecksumAreChecked)
+{
+	EXPECT_THAT(refusal(edited([](auto &j) { j["format"] = "tilt-capture"; })),
+		    HasSubstr("wrong format tag: expected \"format\": \"tilt-calibration\", found \"tilt-capture\""));
+	EXPECT_THAT(refusal(edited([](auto &j) { j.erase("format"); })),
+		    HasSubstr("wrong format tag"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["version"] = 2; })),
+		    HasSubstr("unsupported version 2 (supported: 1)"));
+
+	// A changed value without a new checksum: damage or a hand edit.
+	std::string text = to_json_text(sample_calibration());
+	text.replace(text.find("1.0273"), 6, "1.0274");
+	const std::string msg = refusal(text);
+	EXPECT_THAT(msg, HasSubstr("checksum mismatch: stored crc32 "));
+	EXPECT_THAT(msg, HasSubstr(", computed "));
+
+	// Whitespace and key order are not part of the checksum.
+	const auto j = nlohmann::json::parse(to_json_text(sample_calibration()));
+	EXPECT_EQ(from_json_text(j.dump()), sample_calibration());
+}
+
+TEST(Store, WrongPartIsRefused)
+{
+	const std::string text = to_json_text(sample_calibration());
+	EXPECT_THAT(refusal(text, {"adxc1500", "4711"}),
+		    HasSubstr("wrong part: calibration is for model 'adxc1501', expected 'adxc1500'"));
+	EXPECT_THAT(refusal(text, {"adxc1501", "4712"}),
+		    HasSubstr("wrong part: calibration is for serial '4711', expected '4712'"));
+	EXPECT_EQ(refusal(text, {"adxc1501", "4711"}), "accepted");
+	// Not bound to a serial: fits any part of the model.
+	const std::string unbound = edited([](auto &j) { j["serial"] = ""; });
+	EXPECT_EQ(refusal(unbound, {"adxc1501", "9999"}), "accepted");
+}
+
+TEST(Store, IncompleteFilesNameTheField)
+{
+	EXPECT_THAT(refusal(edited([](auto &j) { j.erase("model"); })),
+		    HasSubstr("incomplete: field 'model' is missing"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["y"]["gain"].erase("b"); })),
+		    HasSubstr("incomplete: field 'axes.y.gain.b' is missing"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["k2"] = "0.1"; })),
+		    HasSubstr("incomplete: field 'axes.x.k2' must be a number, found string"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"].erase("z"); })),
+		    HasSubstr("incomplete: field 'axes.z' is missing"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["cross_axis"][1] = {1.0, 0.0}; })),
+		    HasSubstr("'cross_axis[1]' must be an array of 3 numbers"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j.erase("crc32"); })),
+		    HasSubstr("incomplete: field 'crc32' is missing"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["accel_axes"] = 2.5; })),
+		    HasSubstr("'accel_axes' must be an integer, found number"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["magic"] = 1; })),
+		    HasSubstr("unknown field 'magic'"));
+}
+
+TEST(Store, ValuesOutOfRangeAreRefused)
+{
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["gain"]["c"] = 0.0; })),
+		    HasSubstr("value out of range: axes.x.gain.c is 0 (a gain must be > 0)"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["gain"]["c"] = -1.0; })),
+		    HasSubstr("axes.x.gain.c is -1 (a gain must be > 0)"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["y"]["gain"]["c"] = 40.0; })),
+		    HasSubstr("value out of range: axes.y.gain spans"));
+	// A gain fine at the reference but absurd at the cold end.
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["gain"]["b"] = 0.02; })),
+		    HasSubstr("axes.x.gain spans"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["accel_axes"] = 4; })),
+		    HasSubstr("value out of range: accel_axes is 4 (must be 2 or 3)"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["steps"] = "flip+magic"; })),
+		    HasSubstr("unknown calibration step 'magic'"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["residual_rms_mg"] = -1.0; })),
+		    HasSubstr("residual_rms_mg is -1"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["cross_axis"][0][0] = 0.0; })),
+		    HasSubstr("cross_axis[0][0] is 0"));
+
+	// JSON has no NaN, but an overflowing literal reads as infinity.
+	std::string text = edited([](auto &j) { j["axes"]["x"]["k3"] = 12345.0; });
+	text.replace(text.find("12345.0"), 7, "1e999");
+	EXPECT_THAT(refusal(text), HasSubstr("not a finite number"));
+
+	// And nothing of the kind is ever written.
+	calibration c = sample_calibration();
+	c.axis[1].offset.b = std::numeric_limits<double>::quiet_NaN();
+	try {
+		(void)to_json_text(c);
+		FAIL() << "a NaN was stored";
+	} catch (const store_error &e) {
+		EXPECT_THAT(e.what(), HasSubstr("refusing to store the calibration: value out of "
+						"range: axes.y.offset_g.b is not a finite number"));
+	}
+	temp_dir d;
+	EXPECT_THROW(save_calibration(d.path() / "c.json", c), store_error);
+	EXPECT_TRUE(d.entries().empty());
+}
+
+TEST(Store, SaveReplacesAtomicallyAndLeavesNoTempFile)
+{
+	temp_dir d;
+	const fs::path p = d.path() / "cal.json";
+	calibration c = sample_calibration();
+	save_calibration(p, c);
+	c.axis[0].offset.c = 0.02;
+	save_calibration(p, c);
+	EXPECT_EQ(load_calibration(p, "adxc1501", "4711"), c);
+	EXPECT_EQ(d.entries(), std::vector<std::string>{"cal.json"});
+}
+
+// A write that fails half way (here the file size limit, a real EFBIG from the
+// kernel) leaves the old calibration in place and no temp file behind.
+TEST(Store, FailedWriteKeepsTheOldFile)
+{
+	temp_dir d;
+	const fs::path p = d.path() / "cal.json";
+	const calibration old = sample_calibration();
+	save_calibration(p, old);
+	const std::string before = slurp(p);
+
+	calibration next = old;
+	next.created = std::string(8192, 'x'); // longer than the limit below
+	const auto previous = std::signal(SIGXFSZ, SIG_IGN);
+	rlimit saved{};
+	ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+	rlimit small = saved;
+	small.rlim_cur = 4096;
+	ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+	std::string msg;
+	try {
+		save_calibration(p, next);
+	} catch (const store_error &e) {
+		msg = e.what();
+	}
+	::setrlimit(RLIMIT_FSIZE, &saved);
+	std::signal(SIGXFSZ, previous);
+
+	EXPECT_THAT(msg, HasSubstr("cannot save calibration to "));
+	EXPECT_THAT(msg, HasSubstr("write: File too large"));
+	EXPECT_EQ(slurp(p), before);
+	EXPECT_EQ(d.entries(), std::vector<std::string>{"cal.json"});
+}
+
+TEST(Store, FailedSaveIntoAMissingOrReadOnlyDirectory)
+{
+	temp_dir d;
+	try {
+		save_calibration(d.path() / "no" / "such" / "cal.json", sample_calibration());
+		FAIL() << "saved into a missing directory";
+	} catch (const store_error &e) {
+		EXPECT_THAT(e.what(), HasSubstr("cannot create a temp file"));
+	}
+
+	const fs::path p = d.path() / "cal.json";
+	save_calibration(p, sample_calibration());
+	const std::string before = slurp(p);
+	fs::permissions(d.path(), fs::perms::owner_read | fs::perms::owner_exec);
+	if (::access(d.path().c_str(), W_OK) == 0) {
+		fs::permissions(d.path(), fs::perms::owner_all);
+		GTEST_SKIP() << "running with CAP_DAC_OVERRIDE: a read-only directory is writable "
+				"(FailedWriteKeepsTheOldFile covers the failure path)";
+	}
+	calibration next = sample_calibration();
+	next.axis[0].offset.c = 0.5;
+	EXPECT_THROW(save_calibration(p, next), store_error);
+	fs::permissions(d.path(), fs::perms::owner_all);
+	EXPECT_EQ(slurp(p), before);
+	EXPECT_EQ(d.entries(), std::vector<std::string>{"cal.json"});
+}
+
+// Readers racing a writer see the old or the new calibration, never a torn one.
+TEST(Store, ConcurrentReadersNeverSeeAPartialFile)
+{
+	temp_dir d;
+	const fs::path p = d.path() / "cal.json";
+	calibration a = sample_calibration();
+	calibration b = a;
+	b.created = std::string(20000, 'b'); // several pages: a torn write would show
+	b.axis[0].offset.c = -0.01;
+	save_calibration(p, a);
+
+	std::atomic<bool> stop{false};
+	std::atomic<int> reads{0}, bad{0};
+	std::vector<std::thread> readers;
+	for (int r = 0; r < 2; ++r) {
+		readers.emplace_back([&] {
+			while (!stop) {
+				try {
+					const calibration c = load_calibration(p, "adxc1501", "4711");
+					if (!(c == a) && !(c == b))
+						++bad;
+				} catch (const store_error &) {
+					++bad;
+				}
+				++reads;
+			}
+		});
+	}
+	for (int k = 0; k < 200; ++k)
+		save_calibration(p, k % 2 ? a : b);
+	while (reads < 200)
+		std::this_thread::yield();
+	stop = true;
+	for (auto &t : readers)
+		t.join();
+	EXPECT_EQ(bad, 0);
+	EXPECT_GE(reads, 200);
+	EXPECT_EQ(d.entries(), std::vector<std::string>{"cal.json"});
+}
