@@ -33,4 +33,6 @@ enable_testing()
 
 add_subdirectory(libtilt)
 add_subdirectory(daemon)
+add_subdirectory(systemd)
+add_subdirectory(udev)
 add_subdirectory(tests)

@@ -6,7 +6,8 @@
 #                              builds against 6.1 and 6.12: any warning fails
 #   make dt-check              binding against the meta-schema, overlay
 #                              against the binding
-#   make clean
+#   make clean                 Kbuild objects here (and MO)
+#   make lint-clean            lint and dt-check outputs ($(WORK))
 #
 # Kbuild of 6.1 and 6.12 has no separate output directory for external
 # modules, so MO= copies the sources there and builds in the copy.
@@ -32,7 +33,7 @@ CHECKPATCH_DIR ?= /var/tmp/tilt-checkpatch
 DT_BINDINGS_DIR ?= /var/tmp/tilt-dt-bindings
 CHECKPATCH := $(CHECKPATCH_DIR)/scripts/checkpatch.pl
 
-.PHONY: all modules lint checkpatch lint-build dt-check clean
+.PHONY: all modules lint checkpatch lint-build dt-check clean lint-clean
 
 all: modules
 
@@ -81,6 +82,10 @@ $(DT_BINDINGS_DIR)/.stamp:
 	mkdir -p $(DT_BINDINGS_DIR)
 	tar -xJf $(LINUX_TAR) -C $(DT_BINDINGS_DIR) --strip-components=4 \
 		linux-source-6.1/Documentation/devicetree/bindings/spi
+	mkdir -p $(DT_BINDINGS_DIR)/include
+	tar -xJf $(LINUX_TAR) -C $(DT_BINDINGS_DIR)/include --strip-components=2 \
+		linux-source-6.1/include/dt-bindings/gpio/gpio.h \
+		linux-source-6.1/include/dt-bindings/interrupt-controller/irq.h
 	touch $@
 
 DT_OUT := $(WORK)/dt
@@ -96,21 +101,33 @@ dt-check: $(DT_BINDINGS_DIR)/.stamp
 	cp $(SRC_DIR)/bindings/adi,adxc1500.yaml $(DT_YAML)
 	dt-doc-validate -u $(DT_TREE) $(DT_YAML)
 	dt-mk-schema -j -o $(DT_OUT)/processed-schema.json $(DT_TREE)
+	dt-extract-example $(DT_YAML) > $(DT_OUT)/example.dts
+	cpp -nostdinc -undef -P -x assembler-with-cpp -I $(DT_BINDINGS_DIR)/include \
+		-o $(DT_OUT)/example.pp.dts $(DT_OUT)/example.dts
+	dtc -@ -q -I dts -O dtb -o $(DT_OUT)/example.dtb $(DT_OUT)/example.pp.dts
 	dtc -@ -I dts -O dtb -o $(DT_OUT)/adxc1500-rpi.dtbo $(SRC_DIR)/overlays/adxc1500-rpi.dts
 	dtc -@ -I dts -O dtb -o $(DT_OUT)/base.dtb $(SRC_DIR)/overlays/rpi-base-stub.dts
 	fdtoverlay -i $(DT_OUT)/base.dtb -o $(DT_OUT)/merged.dtb $(DT_OUT)/adxc1500-rpi.dtbo
 	@# dt-validate skips __overlay__ nodes, so check the applied overlay,
-	@# against this binding only (the stub is no whole board), and check
-	@# that the sensor node was matched at all.
-	dt-validate -M -l adi,adxc1500 -s $(DT_OUT)/processed-schema.json \
-		$(DT_OUT)/merged.dtb > $(DT_OUT)/validate.log 2>&1; \
-		rc=$$?; cat $(DT_OUT)/validate.log; [ $$rc -eq 0 ]
-	@grep -A1 'imu@0: matched' $(DT_OUT)/validate.log | grep -q 'adi,adxc1500.yaml' || \
-		{ echo "dt-check: the overlay's node matched no binding"; exit 1; }
-	@! grep -v 'matched on schema\|^\s' $(DT_OUT)/validate.log | grep -q . || \
-		{ echo "dt-check: the overlay does not validate"; exit 1; }
+	@# and the binding's example, against this binding only (the stub is no
+	@# whole board); the sensor node must have been matched at all, and as
+	@# dt-validate exits 0 on schema errors, any other line is a failure.
+	@for t in example merged; do \
+		dt-validate -M -l adi,adxc1500 -s $(DT_OUT)/processed-schema.json \
+			$(DT_OUT)/$$t.dtb > $(DT_OUT)/$$t.log 2>&1 || { cat $(DT_OUT)/$$t.log; exit 1; }; \
+		cat $(DT_OUT)/$$t.log; \
+		grep -A1 'imu@0: matched' $(DT_OUT)/$$t.log | grep -q 'adi,adxc1500.yaml' || \
+			{ echo "dt-check: $$t: the sensor node matched no binding"; exit 1; }; \
+		! grep -v 'matched on schema\|^\s' $(DT_OUT)/$$t.log | grep -q . || \
+			{ echo "dt-check: $$t: does not validate"; exit 1; }; \
+	done
 	@echo "dt-check: clean"
 
+# Kbuild objects of this directory (and of MO) only: the harness runs this in
+# its copies, which must not remove a lint run's or another copy's files.
 clean:
 	$(if $(wildcard $(KDIR)),$(MAKE) -C $(KDIR) M=$(SRC_DIR) clean)
+	$(if $(MO),rm -rf $(MO))
+
+lint-clean:
 	rm -rf $(WORK)

@@ -471,8 +471,10 @@ static bool adxc1500_crc4_ok(u32 frame)
  * transaction counter must be one more: that proves no frame was lost
  * without depending on what came before this message.
  *
- * Returns -EAGAIN while the part boots (SV=INIT), -EREMOTEIO on a device
- * fault (SV=NOK) unless @allow_nok, and -EIO or -EBADMSG on link errors.
+ * Returns -ECOMM when the controller fails, -EAGAIN while the part boots
+ * (SV=INIT), -EREMOTEIO on a device fault (SV=NOK) unless @allow_nok, -EIO
+ * when the part refused the frame (SV=SPI error) and -EBADMSG when the
+ * answer is corrupt or a frame was lost.
  */
 static int adxc1500_xfer_once(struct adxc1500_state *st, u8 addr, bool write,
 			      u16 val, u16 *out, bool allow_nok)
@@ -491,7 +493,7 @@ static int adxc1500_xfer_once(struct adxc1500_state *st, u8 addr, bool write,
 	if (ret) {
 		adxc1500_count(st, ADXC1500_CNT_SPI);
 		dev_warn_ratelimited(dev, "SPI transfer failed: %d\n", ret);
-		return ret;
+		return -ECOMM;
 	}
 
 	ans = be32_to_cpu(st->reg_rx[1]);
@@ -535,16 +537,18 @@ static int adxc1500_xfer_once(struct adxc1500_state *st, u8 addr, bool write,
 	return 0;
 }
 
-/* One retry: a frame corrupted on the wire is worth a second try */
+/*
+ * One retry when the link garbled a frame (the part's SPI error state, a
+ * CRC, counter or echo mismatch): the part ignored or we lost just that
+ * frame. A failing controller or a faulty part is not helped by a retry.
+ */
 static int adxc1500_xfer(struct adxc1500_state *st, u8 addr, bool write,
 			 u16 val, u16 *out, bool allow_nok)
 {
 	int ret;
 
 	ret = adxc1500_xfer_once(st, addr, write, val, out, allow_nok);
-	if (ret == -EREMOTEIO)
-		return -EIO;
-	if (ret)
+	if (ret == -EIO || ret == -EBADMSG || ret == -EAGAIN)
 		ret = adxc1500_xfer_once(st, addr, write, val, out, allow_nok);
 
 	return ret ? -EIO : 0;
@@ -1058,17 +1062,18 @@ out:
 	return IRQ_HANDLED;
 }
 
+/*
+ * A new session has no previous sample to be continuous with. STATUS is not
+ * cleared here: a fault latched since the last read is reported with the
+ * first sample (and cleared then), and enabling needs no extra access.
+ */
 static int adxc1500_buffer_preenable(struct iio_dev *indio_dev)
 {
 	struct adxc1500_state *st = iio_priv(indio_dev);
-	u16 status;
 
 	st->cntr_valid = false;
 
-	/* Start from a clean STATUS, so old faults drop no new sample */
-	guard(mutex)(&st->lock);
-
-	return adxc1500_read_status(st, &status);
+	return 0;
 }
 
 static const struct iio_buffer_setup_ops adxc1500_buffer_ops = {

@@ -56,6 +56,7 @@ exit_code bus_error::code() const
 	static constexpr std::array denied{
 		"org.freedesktop.DBus.Error.AccessDenied",
 		"org.freedesktop.DBus.Error.InteractiveAuthorizationRequired",
+		"org.tiltd.Error.AccessDenied",
 	};
 	static constexpr std::array usage{
 		"org.tiltd.Error.InvalidArgument",

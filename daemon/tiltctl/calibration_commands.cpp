@@ -197,6 +197,59 @@ void report_active(bus_client &bus)
 		     format_value(accuracy, 3).c_str());
 }
 
+extern "C" int on_accuracy_changed(sd_bus_message *m, void *userdata, sd_bus_error *)
+{
+	try {
+		const auto interface = read_value(m);
+		const auto changed = read_value(m);
+		if (changed.contains("Accuracy"))
+			*static_cast<bool *>(userdata) = true;
+	} catch (...) {
+		// Not the change we wait for; the wait ends by its timeout.
+	}
+	return 0;
+}
+
+// `method` (Commit, Reset) changes the calibration in use; the accuracy shown
+// afterwards is the one of the next published reading, not the stale one.
+void apply_and_report(bus_client &bus, const char *method, const append_fn &append = {})
+{
+	bool changed = false;
+	sd_bus_slot *raw = nullptr;
+	check(sd_bus_match_signal(bus.get(), &raw, tiltd_service, tiltd_path,
+				  "org.freedesktop.DBus.Properties", "PropertiesChanged",
+				  on_accuracy_changed, &changed),
+	      "Failed to subscribe to PropertiesChanged");
+	slot_ptr slot{raw};
+	bus.call(calibration_interface, method, append);
+	bus.run_until([&] { return changed; },
+		      std::chrono::steady_clock::now() + std::chrono::seconds(2));
+	report_active(bus);
+}
+
+// A line or two about a calibration in the store format, for the flows.
+void print_summary(const std::string &text)
+{
+	const auto c = nlohmann::json::parse(text, nullptr, false);
+	if (c.is_discarded() || !c.is_object()) {
+		std::printf("%s\n", text.c_str());
+		return;
+	}
+	std::string line = "computed: " + c.value("steps", std::string("?"));
+	if (c.contains("residual_rms_mg") && c["residual_rms_mg"].is_number())
+		line += ", residual " + format_value(c["residual_rms_mg"], 3) + " mg rms";
+	if (c.contains("axes") && c["axes"].is_object())
+		for (const auto &[name, a] : c["axes"].items()) {
+			const auto off = a.value("offset_g", nlohmann::json::object()).value("c", 0.0);
+			const auto gain = a.value("gain", nlohmann::json::object()).value("c", 1.0);
+			std::array<char, 96> b{};
+			std::snprintf(b.data(), b.size(), "; %s offset %+.2f mg gain %.5f", name.c_str(),
+				      off * 1000.0, gain);
+			line += b.data();
+		}
+	std::printf("%s\n", line.c_str());
+}
+
 // Commit the pending calibration, after asking; false when it stays pending.
 bool maybe_commit(bus_client &bus, const cal_options &o)
 {
@@ -205,8 +258,7 @@ bool maybe_commit(bus_client &bus, const cal_options &o)
 				     "it, 'tiltctl cal reset' drops it.\n");
 		return false;
 	}
-	bus.call(calibration_interface, "Commit");
-	report_active(bus);
+	apply_and_report(bus, "Commit");
 	return true;
 }
 
@@ -238,7 +290,7 @@ void run_flow(context &ctx, const cal_options &o, const std::vector<std::string>
 		check(sd_bus_message_append(m, "s", method.c_str()), "Failed to append");
 	});
 	if (!ctx.json)
-		print_calibration(cal, false);
+		print_summary(cal);
 	const bool committed = maybe_commit(bus, o);
 	if (ctx.json) {
 		const auto parsed = nlohmann::json::parse(cal, nullptr, false);
@@ -449,8 +501,7 @@ void add_calibration_commands(CLI::App &app, context &ctx)
 		add_bus_options(*c, o->bus);
 		on_run(c, ctx, [o] {
 			bus_client bus(o->bus);
-			bus.call(calibration_interface, "Commit");
-			report_active(bus);
+			apply_and_report(bus, "Commit");
 		});
 	}
 	{
@@ -465,12 +516,14 @@ void add_calibration_commands(CLI::App &app, context &ctx)
 						 o->yes))
 				throw prompt_cancelled("nothing was reset");
 			bus_client bus(o->bus);
-			bus.call(calibration_interface, "Reset", [&](sd_bus_message *m) {
+			auto args = [&](sd_bus_message *m) {
 				check(sd_bus_message_append(m, "b", *factory ? 1 : 0),
 				      "Failed to append");
-			});
+			};
 			if (*factory)
-				report_active(bus);
+				apply_and_report(bus, "Reset", args);
+			else
+				bus.call(calibration_interface, "Reset", args);
 		});
 	}
 	{

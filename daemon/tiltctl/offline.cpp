@@ -32,6 +32,8 @@ void print_offline_json(const nlohmann::json &doc)
 void add_offline_commands(CLI::App &app, context &ctx)
 {
 	add_budget_command(app, ctx);
+	add_simulate_command(app, ctx);
+	add_calibrate_command(app, ctx);
 }
 
 } // namespace tiltctl

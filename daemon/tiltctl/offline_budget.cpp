@@ -127,9 +127,6 @@ void run_budget(const budget_options &o, context &ctx)
 	if (!table.empty() && table.back() != '\n')
 		std::fputc('\n', stdout);
 	std::printf("Article (Table 1): 129 mg -> 7.4 deg before, 22.4 mg -> 1.28 deg after.\n");
-	if (custom)
-		std::printf("Custom: peak noise = k * rms / sqrt(n) with k = %.3f, n = %zu.\n",
-			    columns.back().second.inputs.k_sigma, columns.back().second.inputs.averaging);
 }
 
 } // namespace

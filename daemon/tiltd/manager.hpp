@@ -23,6 +23,7 @@
 #include "tilt/backend.hpp"
 #include "tilt/calibrate.hpp"
 #include "tilt/calibration.hpp"
+#include "tilt/dummy_backend.hpp"
 #include "tilt/pipeline.hpp"
 
 namespace tiltd {
@@ -45,6 +46,9 @@ struct startup {
 // Builds the backend the settings ask for; throws tilt::error when it cannot.
 using backend_factory = std::function<std::unique_ptr<tilt::backend>(const settings &)>;
 [[nodiscard]] std::unique_ptr<tilt::backend> make_backend(const settings &s);
+// The dummy backend's scenario spec (see backend_factory.cpp); throws backend_error.
+[[nodiscard]] tilt::dummy_config parse_dummy_scenario(const std::string &spec, unsigned long seed,
+						      double rate);
 
 class manager {
 public:

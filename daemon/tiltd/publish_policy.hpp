@@ -36,15 +36,15 @@ inline constexpr std::uint32_t calibration_interface_props = 0xffff0000u;
 // The D-Bus names of the properties set in `mask`, in a fixed order.
 [[nodiscard]] std::vector<const char *> property_names(std::uint32_t mask);
 
-inline constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double no_reading = std::numeric_limits<double>::quiet_NaN();
 
 // The values of the reading properties, as published or as they are now.
 struct reading_values {
-	double pitch = nan;
-	double roll = nan;
-	double accuracy = nan;
-	double temperature = nan;
-	double yaw_rate = nan;
+	double pitch = no_reading;
+	double roll = no_reading;
+	double accuracy = no_reading;
+	double temperature = no_reading;
+	double yaw_rate = no_reading;
 	bool stationary = false;
 	std::uint32_t averaging = 0;
 	std::uint64_t timestamp = 0; // µs

@@ -157,15 +157,42 @@ const scenario_segment *dummy_backend::segment_at(std::chrono::nanoseconds t, or
 	return &seg;
 }
 
+namespace {
+orientation between(orientation from, const scenario_segment *seg, double frac)
+{
+	if (!seg)
+		return from;
+	return {from.pitch + (seg->target.pitch - from.pitch) * frac,
+		from.roll + (seg->target.roll - from.roll) * frac};
+}
+} // namespace
+
 orientation dummy_backend::orientation_at(std::chrono::nanoseconds t) const
 {
 	orientation from;
 	double frac = 0.0;
 	const auto *seg = segment_at(t, from, frac);
-	if (!seg)
-		return from;
-	return {from.pitch + (seg->target.pitch - from.pitch) * frac,
-		from.roll + (seg->target.roll - from.roll) * frac};
+	return between(from, seg, frac);
+}
+
+void dummy_backend::add_dynamics(std::array<g_force, 3> &a, const scenario_segment *seg,
+				 std::chrono::nanoseconds t) const
+{
+	const double ts = static_cast<double>(t.count()) * 1e-9;
+	const double two_pi = 2.0 * std::numbers::pi;
+	auto shake = [&](const vibration &v) {
+		if (v.amplitude == std::array<g_force, 3>{})
+			return; // most of the time: spare the sine
+		const double phase = std::sin(two_pi * v.frequency_hz * ts);
+		for (std::size_t i = 0; i < 3; ++i)
+			a[i] += v.amplitude[i] * phase;
+	};
+	shake(cfg_.vib);
+	if (seg) {
+		shake(seg->vib);
+		for (std::size_t i = 0; i < 3; ++i)
+			a[i] += seg->mot.accel[i];
+	}
 }
 
 std::array<g_force, 3> dummy_backend::true_accel_at(std::chrono::nanoseconds t) const
@@ -173,24 +200,9 @@ std::array<g_force, 3> dummy_backend::true_accel_at(std::chrono::nanoseconds t) 
 	orientation from;
 	double frac = 0.0;
 	const auto *seg = segment_at(t, from, frac);
-	std::array<g_force, 3> a;
-	if (cfg_.gravity) {
-		a = *cfg_.gravity;
-	} else if (seg) {
-		a = gravity_in_sensor_frame({from.pitch + (seg->target.pitch - from.pitch) * frac,
-					     from.roll + (seg->target.roll - from.roll) * frac});
-	} else {
-		a = gravity_in_sensor_frame(from);
-	}
-	const double ts = static_cast<double>(t.count()) * 1e-9;
-	const double two_pi = 2.0 * std::numbers::pi;
-	const double base = std::sin(two_pi * cfg_.vib.frequency_hz * ts);
-	const double extra = seg ? std::sin(two_pi * seg->vib.frequency_hz * ts) : 0.0;
-	for (std::size_t i = 0; i < 3; ++i) {
-		a[i] += cfg_.vib.amplitude[i] * base;
-		if (seg)
-			a[i] += seg->vib.amplitude[i] * extra + seg->mot.accel[i];
-	}
+	std::array<g_force, 3> a =
+		cfg_.gravity ? *cfg_.gravity : gravity_in_sensor_frame(between(from, seg, frac));
+	add_dynamics(a, seg, t);
 	return a;
 }
 
@@ -235,7 +247,36 @@ read_status dummy_backend::read(const sample_sink &sink, std::size_t max_samples
 
 	for (; next_index_ < limit; ++next_index_) {
 		const auto t = time_of(next_index_);
-		sink(part_.measure(true_accel_at(t), temperature_at(t), t, rng_, true_yaw_rate_at(t)));
+		orientation from;
+		double frac = 0.0;
+		const auto *seg = segment_at(t, from, frac);
+		std::array<g_force, 3> a;
+		if (cfg_.gravity) {
+			a = *cfg_.gravity;
+		} else {
+			// Held orientations are the common case: their trigonometry once.
+			const orientation o = between(from, seg, frac);
+			if (!gravity_cached_ || o.pitch != gravity_for_.pitch || o.roll != gravity_for_.roll) {
+				gravity_ = gravity_in_sensor_frame(o);
+				gravity_for_ = o;
+				gravity_cached_ = true;
+			}
+			a = gravity_;
+		}
+		add_dynamics(a, seg, t);
+
+		// The offsets move with temperature and age only: recomputing them after
+		// 0.01 °C or 1 s changes them by < 0.001 mg, a sixtieth of an LSB.
+		const celsius temp = temperature_at(t);
+		if (!offsets_cached_ || std::abs((temp - offsets_temperature_).value()) >= 0.01 ||
+		    t - offsets_time_ >= 1s) {
+			for (std::size_t i = 0; i < 3; ++i)
+				offsets_[i] = part_.offset(i, temp, t);
+			offsets_temperature_ = temp;
+			offsets_time_ = t;
+			offsets_cached_ = true;
+		}
+		sink(part_.measure(a, offsets_, temp, t, rng_, seg ? seg->mot.yaw_rate : deg_per_s(0.0)));
 	}
 
 	if (loss_index_ && next_index_ >= *loss_index_) {

@@ -48,7 +48,7 @@ linearity_fit fit_linearity(std::span<const linearity_point> points)
 	double after = 0.0;
 	for (const auto &p : points) {
 		const double a = p.measured.value();
-		const double r = a - p.expected.value() - ((f.k3 * a + f.k2) * a + f.k1) * a;
+		const double r = a - p.expected.value() - (((f.k3 * a + f.k2) * a + f.k1) * a + f.k0);
 		after += r * r;
 	}
 	const double n = static_cast<double>(points.size());

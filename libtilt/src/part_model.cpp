@@ -76,12 +76,18 @@ double noise_generator::gaussian()
 		has_spare_ = false;
 		return spare_;
 	}
-	// Box–Muller; 1 - u keeps the logarithm's argument in (0, 1].
-	const double r = std::sqrt(-2.0 * std::log(1.0 - uniform()));
-	const double phi = two_pi * uniform();
-	spare_ = r * std::sin(phi);
+	// Marsaglia's polar form of Box–Muller: the same pair of independent normals
+	// without sin/cos, which cost more than the rest of a simulated sample.
+	double x = 0.0, y = 0.0, r2 = 0.0;
+	do {
+		x = 2.0 * uniform() - 1.0;
+		y = 2.0 * uniform() - 1.0;
+		r2 = x * x + y * y;
+	} while (r2 >= 1.0 || r2 == 0.0);
+	const double k = std::sqrt(-2.0 * std::log(r2) / r2);
+	spare_ = y * k;
 	has_spare_ = true;
-	return r * std::cos(phi);
+	return x * k;
 }
 
 double noise_generator::bounded(double limit)
@@ -212,12 +218,20 @@ g_force part::nonlinearity(std::size_t i, g_force u) const
 	return g_force(axis[i].nl_even * shape_even(u.value()) + axis[i].nl_odd * shape_odd(u.value()));
 }
 
-g_force part::expected(std::size_t i, const std::array<g_force, 3> &a, celsius temperature,
-		       std::chrono::nanoseconds age) const
+namespace {
+double input_of(const matrix3 &cross, std::size_t i, const std::array<g_force, 3> &a)
 {
 	double u = 0.0;
 	for (std::size_t j = 0; j < 3; ++j)
-		u += cross_axis[i][j] * a[j].value();
+		u += cross[i][j] * a[j].value();
+	return u;
+}
+} // namespace
+
+g_force part::expected(std::size_t i, const std::array<g_force, 3> &a, celsius temperature,
+		       std::chrono::nanoseconds age) const
+{
+	const double u = input_of(cross_axis, i, a);
 	return offset(i, temperature, age) + g_force(axis[i].gain * u) + nonlinearity(i, g_force(u));
 }
 
@@ -229,12 +243,24 @@ void part::set_sample_rate(double hz)
 sample part::measure(const std::array<g_force, 3> &true_accel, celsius temperature,
 		     std::chrono::nanoseconds time, noise_generator &rng, deg_per_s true_yaw_rate) const
 {
+	std::array<g_force, 3> offsets{};
+	for (std::size_t i = 0; i < accel_axes; ++i)
+		offsets[i] = offset(i, temperature, time);
+	return measure(true_accel, offsets, temperature, time, rng, true_yaw_rate);
+}
+
+sample part::measure(const std::array<g_force, 3> &true_accel, const std::array<g_force, 3> &offsets,
+		     celsius temperature, std::chrono::nanoseconds time, noise_generator &rng,
+		     deg_per_s true_yaw_rate) const
+{
 	sample s;
 	s.time = time;
 	s.accel_axes = accel_axes;
 	const double accel_noise = to_g(noise_rms).value() * noise_scale_;
 	for (std::size_t i = 0; i < accel_axes; ++i) {
-		double v = expected(i, true_accel, temperature, time).value() + accel_noise * rng.gaussian();
+		const double u = input_of(cross_axis, i, true_accel);
+		double v = offsets[i].value() + axis[i].gain * u + nonlinearity(i, g_force(u)).value() +
+			   accel_noise * rng.gaussian();
 		if (quantize)
 			v = quantize_to(v, accel_lsb_per_g, -32768.0, 32767.0);
 		s.accel[i] = g_force(v);

@@ -60,11 +60,14 @@ bool pipeline::push(const sample &s)
 	const double y = s.accel[1].value();
 	const double z = s.accel[2].value();
 	std::array<double, 3> a;
+#pragma GCC unroll 3
 	for (std::size_t i = 0; i < 3; ++i)
 		a[i] = m_[i][0] * x + m_[i][1] * y + m_[i][2] * z + t_[i];
-	if (!linear_only_)
+	if (!linear_only_) {
+#pragma GCC unroll 3
 		for (std::size_t i = 0; i < 3; ++i)
 			a[i] -= (k2_[i] + k3_[i] * a[i]) * a[i] * a[i];
+	}
 
 	// Both transitions restart the mean: a resting mean never holds a sample
 	// from the motion before it, a moving one none from the rest.

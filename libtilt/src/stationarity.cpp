@@ -25,11 +25,14 @@ bool stationarity_detector::push(const sample &s)
 	// Exponentially weighted mean and variance (West's update): O(1), no buffer,
 	// and it reacts within one sample to a jolt of a few times the threshold.
 	double var = 0.0;
+	const double al = alpha_;
+#pragma GCC unroll 3
 	for (std::size_t i = 0; i < 3; ++i) {
 		const double d = s.accel[i].value() - mean_[i];
-		mean_[i] += alpha_ * d;
-		var_[i] = (1.0 - alpha_) * (var_[i] + alpha_ * d * d);
-		var += var_[i];
+		const double v = (1.0 - al) * (var_[i] + al * d * d);
+		mean_[i] += al * d;
+		var_[i] = v;
+		var += v;
 	}
 	const double rate = std::fabs(s.yaw_rate.value());
 	changed_ = false;

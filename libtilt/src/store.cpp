@@ -276,6 +276,13 @@ calibration parse_checked(std::string_view text, const part_identity &expect)
 		const auto detail = colon == std::string::npos ? what : what.substr(colon + 2);
 		throw store_error(std::string(truncated ? "truncated JSON" : "invalid JSON") + " at " +
 				  position_text(text, at) + ": " + detail);
+	} catch (const json::out_of_range &e) {
+		// A literal like 1e999: valid JSON, but no double holds it.
+		const std::string what = e.what();
+		const auto bracket = what.find("] ");
+		throw store_error("value out of range: " +
+				  (bracket == std::string::npos ? what : what.substr(bracket + 2)) +
+				  " (not a finite number)");
 	}
 	if (!doc.is_object())
 		throw store_error(std::string("not a calibration: the JSON is ") + doc.type_name() +

@@ -235,8 +235,9 @@ TEST(Store, IncompleteFilesNameTheField)
 		    HasSubstr("incomplete: field 'axes.z' is missing"));
 	EXPECT_THAT(refusal(edited([](auto &j) { j["cross_axis"][1] = {1.0, 0.0}; })),
 		    HasSubstr("'cross_axis[1]' must be an array of 3 numbers"));
-	EXPECT_THAT(refusal(edited([](auto &j) { j.erase("crc32"); })),
-		    HasSubstr("incomplete: field 'crc32' is missing"));
+	auto unsigned_file = nlohmann::json::parse(to_json_text(sample_calibration()));
+	unsigned_file.erase("crc32");
+	EXPECT_THAT(refusal(unsigned_file.dump()), HasSubstr("incomplete: field 'crc32' is missing"));
 	EXPECT_THAT(refusal(edited([](auto &j) { j["accel_axes"] = 2.5; })),
 		    HasSubstr("'accel_axes' must be an integer, found number"));
 	EXPECT_THAT(refusal(edited([](auto &j) { j["magic"] = 1; })),
@@ -328,7 +329,7 @@ TEST(Store, FailedWriteKeepsTheOldFile)
 	EXPECT_EQ(d.entries(), std::vector<std::string>{"cal.json"});
 }
 
-TEST(Store, FailedSaveIntoAMissingOrReadOnlyDirectory)
+TEST(Store, SaveIntoAMissingDirectoryFails)
 {
 	temp_dir d;
 	try {
@@ -336,8 +337,14 @@ TEST(Store, FailedSaveIntoAMissingOrReadOnlyDirectory)
 		FAIL() << "saved into a missing directory";
 	} catch (const store_error &e) {
 		EXPECT_THAT(e.what(), HasSubstr("cannot create a temp file"));
+		EXPECT_THAT(e.what(), HasSubstr("No such file or directory"));
 	}
+	EXPECT_TRUE(d.entries().empty());
+}
 
+TEST(Store, SaveIntoAReadOnlyDirectoryKeepsTheOldFile)
+{
+	temp_dir d;
 	const fs::path p = d.path() / "cal.json";
 	save_calibration(p, sample_calibration());
 	const std::string before = slurp(p);

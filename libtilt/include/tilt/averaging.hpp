@@ -107,45 +107,58 @@ private:
 // Mean of the last n samples, O(1) per sample. The ring buffer is allocated once
 // by the constructor; push() never allocates. Incremental add/subtract of sums
 // accumulates rounding error, so the sums are recomputed exactly from the buffer
-// once per n samples (amortised O(1)), which bounds the drift forever.
+// once per 16 windows (amortised O(1), a fraction of an operation per sample),
+// which bounds the drift forever: between two recomputations the error grows by
+// about 16·n roundings of values of the size of the noise.
 template <std::size_t C>
 class running_mean {
 public:
 	using value_type = std::array<double, C>;
 
-	explicit running_mean(std::size_t n) : ring_(n ? n : 1) {}
+	explicit running_mean(std::size_t n)
+		: ring_(n ? n : 1), cap_(ring_.size()), exact_every_(16 * cap_)
+	{
+	}
 
 	void push(const value_type &x)
 	{
 		if (count_ == 0)
 			shift_ = x;
-		auto &slot = ring_[head_];
-		if (count_ == ring_.size()) {
+		// Work on local copies: a store into the ring could alias the sums, and
+		// the compiler would then keep every sum in memory.
+		value_type sum = sum_;
+		value_type sq = sq_;
+		double *slot = ring_[head_].data();
+		if (count_ == cap_) {
+#pragma GCC unroll 4
 			for (std::size_t c = 0; c < C; ++c) {
 				const double d = x[c] - shift_[c];
 				const double o = slot[c];
-				sum_[c] += d - o;
-				sq_[c] += (d - o) * (d + o);
+				sum[c] += d - o;
+				sq[c] += (d - o) * (d + o);
 				slot[c] = d;
 			}
 		} else {
+#pragma GCC unroll 4
 			for (std::size_t c = 0; c < C; ++c) {
 				const double d = x[c] - shift_[c];
-				sum_[c] += d;
-				sq_[c] += d * d;
+				sum[c] += d;
+				sq[c] += d * d;
 				slot[c] = d;
 			}
 			++count_;
 		}
-		if (++head_ == ring_.size())
+		sum_ = sum;
+		sq_ = sq;
+		if (++head_ == cap_)
 			head_ = 0;
-		if (++since_exact_ == ring_.size())
+		if (++since_exact_ == exact_every_)
 			recompute();
 	}
 
-	[[nodiscard]] std::size_t capacity() const { return ring_.size(); }
+	[[nodiscard]] std::size_t capacity() const { return cap_; }
 	[[nodiscard]] std::size_t size() const { return count_; }
-	[[nodiscard]] bool full() const { return count_ == ring_.size(); }
+	[[nodiscard]] bool full() const { return count_ == cap_; }
 	[[nodiscard]] bool empty() const { return count_ == 0; }
 
 	// Mean of the samples in the window (zeros when empty).
@@ -199,6 +212,8 @@ private:
 	}
 
 	std::vector<value_type> ring_;
+	std::size_t cap_;
+	std::size_t exact_every_;
 	std::size_t head_ = 0;
 	std::size_t count_ = 0;
 	std::size_t since_exact_ = 0;

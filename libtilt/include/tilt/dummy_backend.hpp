@@ -130,6 +130,8 @@ private:
 	[[nodiscard]] const scenario_segment *segment_at(std::chrono::nanoseconds t,
 							 orientation &from, double &frac) const;
 	void drain_timer() const;
+	void add_dynamics(std::array<g_force, 3> &a, const scenario_segment *seg,
+			  std::chrono::nanoseconds t) const;
 
 	dummy_config cfg_;
 	part part_;
@@ -144,6 +146,14 @@ private:
 	std::chrono::steady_clock::time_point lost_since_{};
 	int timer_fd_ = -1;
 	std::chrono::steady_clock::time_point start_{};
+	// Hot-path caches (see read()).
+	std::array<g_force, 3> gravity_{};
+	orientation gravity_for_{};
+	bool gravity_cached_ = false;
+	std::array<g_force, 3> offsets_{};
+	celsius offsets_temperature_{};
+	std::chrono::nanoseconds offsets_time_{};
+	bool offsets_cached_ = false;
 };
 
 } // namespace tilt

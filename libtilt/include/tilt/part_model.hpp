@@ -45,7 +45,7 @@
 namespace tilt {
 
 // Random numbers with a portable definition: mt19937_64 bits, 53-bit uniforms,
-// Box–Muller Gaussians.
+// Gaussians by Marsaglia's polar method.
 class noise_generator {
 public:
 	explicit noise_generator(std::uint64_t seed) : engine_(seed) {}
@@ -140,6 +140,13 @@ public:
 	[[nodiscard]] sample measure(const std::array<g_force, 3> &true_accel, celsius temperature,
 				     std::chrono::nanoseconds time, noise_generator &rng,
 				     deg_per_s true_yaw_rate = deg_per_s(0.0)) const;
+
+	// The same with the offsets (g, per axis, as part::offset()) given: the dummy
+	// backend computes them only when temperature or age moved enough to matter.
+	[[nodiscard]] sample measure(const std::array<g_force, 3> &true_accel,
+				     const std::array<g_force, 3> &offsets, celsius temperature,
+				     std::chrono::nanoseconds time, noise_generator &rng,
+				     deg_per_s true_yaw_rate) const;
 
 	// The noise-free part of the reading of axis i, for ground truth in tests and
 	// benchmarks (what an infinite average would measure).

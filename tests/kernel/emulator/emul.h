@@ -161,6 +161,7 @@ struct adxc_emul_model {
 
 	/* the link */
 	u32 pending;			/* answer shifted out in the next frame */
+	bool pending_idle;		/* it answers a NOP or BURST_CMD read */
 	u8 tc;
 	bool burst_armed;		/* last CS period was a valid read of 0x0A */
 };

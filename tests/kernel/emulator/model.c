@@ -528,12 +528,17 @@ static bool adxc_model_write(struct adxc_emul *emul, u8 addr, u16 val,
 	}
 }
 
-/* The pending answer leaves on MISO, CRC-corrupted if a fault asks so */
+/*
+ * The pending answer leaves on MISO, CRC-corrupted if a fault asks so. The
+ * answers to NOP and BURST_CMD reads are not counted: a host ignores them
+ * (they are the filler of "read R, then any frame"), so a fault spent on one
+ * would test nothing.
+ */
 static u32 adxc_model_shift_out(struct adxc_emul *emul)
 {
 	u32 miso = emul->model.pending;
 
-	if (emul->env.fault_crc) {
+	if (emul->env.fault_crc && !emul->model.pending_idle) {
 		emul->env.fault_crc--;
 		miso ^= ADXC_FRAME_CRC;
 	}
@@ -557,6 +562,7 @@ u32 adxc_model_frame(struct adxc_emul *emul, u32 mosi, ktime_t now,
 
 	emul->stats.frames++;
 	m->burst_armed = false;
+	m->pending_idle = false;
 	adxc_model_advance(emul, now);
 
 	if (adxc_model_booting(emul, now)) {
@@ -586,6 +592,8 @@ u32 adxc_model_frame(struct adxc_emul *emul, u32 mosi, ktime_t now,
 	} else {
 		m->pending = adxc_answer(addr, echo, adxc_model_sv(emul), m->tc);
 		m->burst_armed = !write && addr == ADXC_REG_BURST_CMD;
+		m->pending_idle = !write && (addr == ADXC_REG_NOP ||
+					     addr == ADXC_REG_BURST_CMD);
 	}
 	return miso;
 }
@@ -624,6 +632,7 @@ void adxc_model_burst(struct adxc_emul *emul, u8 *miso, ktime_t now)
 
 	/* The burst was the answer to the BURST_CMD frame: next comes a NOP */
 	m->pending = adxc_answer(ADXC_REG_NOP, 0, adxc_model_sv(emul), m->tc);
+	m->pending_idle = true;
 }
 
 /* A chip-select period that is neither a frame nor a burst */

@@ -37,7 +37,7 @@ static const struct property_entry adxc_props[] = {
 };
 
 static const struct software_node adxc_swnode = {
-	.name = "adxc150x-emul-part",
+	.name = "adxc150x-emul",
 	.properties = adxc_props,
 };
 

@@ -167,6 +167,7 @@ int main(int argc, char **argv)
 	}
 	printf("first_cnt=%u\nlast_cnt=%u\nspan=%" PRIu64 "\n", (uint16_t)s[0].v[o.cnt],
 	       (uint16_t)s[n - 1].v[o.cnt], idx[n - 1] - idx[0] + 1);
+	printf("ts_step_ns=%.0f\n", (double)(s[n - 1].ts - s[0].ts) / (double)(n - 1));
 	printf("repeats=%ld\ngaps=%ld\nlost=%ld\nmax_jump=%ld\nts_nonmono=%ld\n", repeats, gaps,
 	       lost, max_jump, ts_nonmono);
 

@@ -15,11 +15,31 @@ CAPTURE_CHECK=$TILT_TOOLS/capture-check
 SUITE=${SUITE:-$(basename "${BASH_SOURCE[1]:-$0}" .sh)}
 CTX=""
 
-_name() { echo "$SUITE${CTX:+[$CTX]}: $1"; }
-ok() { echo "ok - $(_name "$1")" | tee -a "$RESULT"; }
-not_ok() { echo "not ok - $(_name "$1"): $2" | tee -a "$RESULT"; }
-skip() { echo "ok - $(_name "$1") # SKIP $2" | tee -a "$RESULT"; }
-note() { echo "# $SUITE${CTX:+[$CTX]}: $*" | tee -a "$RESULT"; }
+# Under software emulation every exec costs tens of milliseconds (more on a
+# busy host): the library sticks to bash builtins where it can.
+_line() { echo "$1"; echo "$1" >>"$RESULT"; }
+ok() { _line "ok - $SUITE${CTX:+[$CTX]}: $1"; }
+not_ok() { _line "not ok - $SUITE${CTX:+[$CTX]}: $1: $2"; }
+skip() { _line "ok - $SUITE${CTX:+[$CTX]}: $1 # SKIP $2"; }
+note() { _line "# $SUITE${CTX:+[$CTX]}: $*"; }
+
+# A sleep without an exec: read with a timeout on a FIFO nobody writes to.
+_nap_fifo=$(mktemp -u /tmp/nap.XXXXXX)
+mkfifo "$_nap_fifo" && exec {_nap_fd}<>"$_nap_fifo" && rm -f "$_nap_fifo"
+nap() {
+	if [ -n "${_nap_fd:-}" ]; then
+		read -r -t "$1" -u "$_nap_fd" _ || true
+	else
+		sleep "$1"
+	fi
+}
+
+# The first line of a sysfs/debugfs file, or nothing.
+rd_file() {
+	local v=""
+	IFS= read -r v <"$1" 2>/dev/null
+	echo "$v"
+}
 
 # check NAME CMD...: passes when CMD succeeds; the reason is CMD's last output line.
 check() {
@@ -48,8 +68,12 @@ check_near() { # check_near NAME EXPECTED ACTUAL TOL
 	fi
 }
 
+_is_int() { [[ $1 =~ ^-?[0-9]+$ ]]; }
+
 check_ge() { # check_ge NAME MIN ACTUAL
-	if awk -v m="$2" -v a="$3" 'BEGIN { exit !(a != "" && a + 0 >= m + 0) }'; then
+	if _is_int "$2" && _is_int "$3"; then
+		if (($3 >= $2)); then ok "$1"; else not_ok "$1" "expected ≥ $2, got $3"; fi
+	elif awk -v m="$2" -v a="$3" 'BEGIN { exit !(a != "" && a + 0 >= m + 0) }'; then
 		ok "$1"
 	else
 		not_ok "$1" "expected ≥ $2, got '$3'"
@@ -57,7 +81,9 @@ check_ge() { # check_ge NAME MIN ACTUAL
 }
 
 check_le() { # check_le NAME MAX ACTUAL
-	if awk -v m="$2" -v a="$3" 'BEGIN { exit !(a != "" && a + 0 <= m + 0) }'; then
+	if _is_int "$2" && _is_int "$3"; then
+		if (($3 <= $2)); then ok "$1"; else not_ok "$1" "expected ≤ $2, got $3"; fi
+	elif awk -v m="$2" -v a="$3" 'BEGIN { exit !(a != "" && a + 0 <= m + 0) }'; then
 		ok "$1"
 	else
 		not_ok "$1" "expected ≤ $2, got '$3'"
@@ -70,7 +96,7 @@ wait_for() {
 	shift
 	for ((i = 0; i < t * 20; i++)); do
 		"$@" >/dev/null 2>&1 && return 0
-		sleep 0.05
+		nap 0.05
 	done
 	"$@" >/dev/null 2>&1
 }
@@ -92,7 +118,7 @@ load_ko() { # load_ko FILE [PARAMS...]
 }
 
 mod_loaded() { [ -d "/sys/module/$1" ]; }
-mod_refcnt() { cat "/sys/module/$1/refcnt" 2>/dev/null || echo absent; }
+mod_refcnt() { [ -d "/sys/module/$1" ] && rd_file "/sys/module/$1/refcnt" || echo absent; }
 
 load_driver() { mod_loaded adxc1500 || load_ko "$DRIVER_KO"; }
 load_emul() { mod_loaded adxc150x_emul || load_ko "$EMUL_KO" "$@"; }
@@ -100,13 +126,32 @@ load_emul() { mod_loaded adxc150x_emul || load_ko "$EMUL_KO" "$@"; }
 # --- emulator -----------------------------------------------------------------
 
 emul_set() { echo "$2" >"$EMUL/$1"; }
-emul_get() { cat "$EMUL/$1"; }
-emul_stat() { awk -v k="$1" '$1 == k { print $2 }' "$EMUL/stats"; }
+emul_get() { rd_file "$EMUL/$1"; }
+# A "key value" line's value from a file.
+kv_get() { # kv_get FILE KEY
+	local k v
+	while read -r k v; do
+		[ "$k" = "$2" ] && { echo "$v"; return 0; }
+	done <"$1"
+	return 1
+}
+emul_stat() { kv_get "$EMUL/stats" "$1"; }
 # A register's value from the emulator's dump (lines "0xAA 0xVVVV name").
-emul_reg() { awk -v n="$1" '$3 == n { print $2 }' "$EMUL/regs"; }
+emul_reg() {
+	local a v n
+	while read -r a v n; do
+		[ "$n" = "$1" ] && { echo "$v"; return 0; }
+	done <"$EMUL/regs"
+	return 1
+}
 
-# Static outputs known to the test, all biases zero, sweep off, faults off.
+# The emulator's own defaults (flat, +1 g on z), sweep off, faults off.
 emul_defaults() {
+	emul_set accel_x 0
+	emul_set accel_y 0
+	emul_set accel_z 16384
+	emul_set gyro_z 0
+	emul_set temp 0
 	emul_set waveform static
 	emul_set fault_crc 0
 	emul_set fault_sv_nok 0
@@ -121,8 +166,11 @@ emul_defaults() {
 # The sysfs directory of the IIO device called NAME (first match).
 iio_dev() {
 	local d
+	local n
 	for d in /sys/bus/iio/devices/iio:device*; do
-		[ "$(cat "$d/name" 2>/dev/null)" = "$1" ] && { echo "$d"; return 0; }
+		n=""
+		read -r n <"$d/name" 2>/dev/null
+		[ "$n" = "$1" ] && { echo "$d"; return 0; }
 	done
 	return 1
 }
@@ -139,8 +187,7 @@ attach() {
 detach() { [ "$(emul_get attach 2>/dev/null)" = 0 ] || emul_set attach 0; }
 
 dev_counter() { # dev_counter DEVDIR NAME
-	awk -v k="$2" '$1 == k { print $2 }' \
-		"/sys/kernel/debug/iio/$(basename "$1")/error_counters" 2>/dev/null
+	kv_get "/sys/kernel/debug/iio/${1##*/}/error_counters" "$2" 2>/dev/null
 }
 
 # The scan element count: capture-check needs the number of s16 channels.
@@ -155,3 +202,64 @@ scan_data_channels() { # scan_data_channels DEVDIR
 
 # The spi device the driver is bound to (for unbind/bind).
 spi_dev_of() { basename "$(readlink -f "$1/..")"; }
+
+# --- buffered capture ------------------------------------------------------------
+
+# capture NAME SAMPLES OUTFILE [iio_readdev options...]: read SAMPLES samples
+# of every channel; iio_readdev's stderr goes to OUTFILE.err.
+capture() {
+	local name=$1 n=$2 out=$3
+	shift 3
+	timeout -k 2 $((n / 50 + 30)) iio_readdev -T 10000 "$@" -s "$n" "$name" >"$out" 2>"$out.err"
+}
+
+# cc_run ARGS...: run capture-check, its key=value lines land in CC[key].
+declare -gA CC
+cc_run() {
+	local k v
+	CC=()
+	while IFS='=' read -r k v; do
+		CC[$k]=$v
+	done < <("$CAPTURE_CHECK" "$@")
+}
+
+# capture-check arguments for the part's scan layout (0 x, 1 y, [2 z,] gyro, temp).
+cc_layout() { # cc_layout PART
+	if [ "$1" = 1501 ]; then echo "-n 5 -c 3 -x 0 -y 1 -z 2"; else echo "-n 4 -c 2 -x 0 -y 1"; fi
+}
+
+# The emulator's sweep, filter off, at RATE Hz, for a capture with known values.
+sweep_setup() { # sweep_setup DEVDIR RATE
+	emul_set sweep_amplitude_mdeg 20000
+	emul_set sweep_period 2000
+	emul_set waveform sweep
+	echo 0 >"$1/filter_low_pass_3db_frequency"
+	echo "$2" >"$1/sampling_frequency"
+}
+SWEEP_ARGS="-a 20000 -p 2000"
+
+# The driver's counters as "name=value ..." (for notes), and their deltas.
+counters_snapshot() { # counters_snapshot DEVDIR ASSOC_NAME
+	local -n _snap=$2
+	local k v
+	_snap=()
+	while read -r k v; do _snap[$k]=$v; done <"/sys/kernel/debug/iio/${1##*/}/error_counters"
+}
+
+# wait_streaming SECONDS: until the emulator has answered 25 more bursts, i.e.
+# a capture started in the background really runs (iio_readdev takes seconds
+# to start under software emulation).
+wait_streaming() {
+	local b0
+	b0=$(emul_stat bursts)
+	_streamed() { [ "$(emul_stat bursts)" -ge $((b0 + 25)) ]; }
+	wait_for "$1" _streamed
+}
+
+# wait_counter SECONDS DEVDIR NAME MIN_DELTA: until a driver counter grew.
+wait_counter() {
+	local t=$1 d=$2 k=$3 min=$4 v0
+	v0=$(dev_counter "$d" "$k")
+	_grown() { [ "$(dev_counter "$d" "$k")" -ge $((v0 + min)) ]; }
+	wait_for "$t" _grown
+}

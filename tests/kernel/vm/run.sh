@@ -5,7 +5,8 @@
 # (read-only, 9p), run tests/kernel/guest/run-guest.sh inside, and judge the
 # guest's results and kernel log.
 #
-# Environment: TILT_KERNELS="61 612" (which to run), TILT_VM_TIMEOUT (s per
+# Environment: TILT_KERNEL_OUT (output dir, default build/kernel; one run at a
+# time per dir), TILT_KERNELS="61 612" (which to run), TILT_VM_TIMEOUT (s per
 # boot, default 300), TILT_VM_PARALLEL=1 (boot both at once; off by default
 # because the 1 kHz capture checks want the CPU), TILT_GUEST_SUITES (glob of
 # suite names to run, default all).
@@ -14,8 +15,8 @@ set -uo pipefail
 START=$(date +%s)
 ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
 VM_DIR=$ROOT/tests/kernel/vm
-OUT_BASE=$ROOT/build/kernel
-TIMEOUT=${TILT_VM_TIMEOUT:-300}
+OUT_BASE=${TILT_KERNEL_OUT:-$ROOT/build/kernel}
+TIMEOUT=${TILT_VM_TIMEOUT:-480}
 KERNELS=${TILT_KERNELS:-61 612}
 
 say() { echo "test-kernel: $*"; }
@@ -34,6 +35,13 @@ BUSYBOX=/bin/busybox
 file -L "$BUSYBOX" 2>/dev/null | grep -q 'statically linked' ||
 	die "$BUSYBOX is not the static busybox: run 'make deps' (busybox-static)"
 
+mkdir -p "$OUT_BASE"
+exec 8>"$OUT_BASE/.lock"
+if ! flock -n 8; then
+	say "waiting for the other test-kernel run using $OUT_BASE"
+	flock 8
+fi
+
 KV=$(bash "$ROOT/scripts/kernels.sh" headers images) || die "scripts/kernels.sh failed"
 eval "$KV"
 
@@ -48,8 +56,10 @@ build_module() { # build_module <src> <dst> <kdir> <log>
 		return 1
 	}
 	cp -a "$src/." "$dst/"
-	# Objects copied from a developer's in-tree build must not leak in.
-	make -s -C "$dst" KDIR="$kdir" clean >/dev/null 2>&1
+	# Objects of a developer's in-tree build must not leak in (and their
+	# Makefile's clean may touch more than this copy).
+	find "$dst" \( -name '*.o' -o -name '*.ko' -o -name '*.mod' -o -name '*.mod.c' \
+		-o -name '.*.cmd' -o -name Module.symvers -o -name modules.order \) -delete
 	make -C "$dst" KDIR="$kdir" >"$log" 2>&1
 }
 
@@ -178,7 +188,9 @@ judge() { # judge <tag>
 	fi
 	[ -s "$res/dmesg.txt" ] || reasons+=("no kernel log from the guest")
 	local bad
-	bad=$(cat "$res/dmesg.txt" "$out/console.log" 2>/dev/null | grep -E "$BAD_LOG" | sort -u)
+	# Only kernel lines: the console also carries the guest's own output.
+	bad=$(cat "$res/dmesg.txt" "$out/console.log" 2>/dev/null | tr -d '\r' |
+		grep -aE '^\[ *[0-9]+\.[0-9]+\]' | grep -aE "$BAD_LOG" | sort -u)
 	if [ -n "$bad" ]; then
 		reasons+=("kernel log reports problems")
 		say "[$kver] offending kernel log lines:"
@@ -204,6 +216,12 @@ mkdir -p "$OUT_BASE/tools"
 gcc -O2 -Wall -Wextra -Werror -o "$OUT_BASE/tools/capture-check" \
 	"$ROOT/tests/kernel/guest/capture-check.c" -lm ||
 	die "building tests/kernel/guest/capture-check.c failed"
+
+# The timing checks (1 kHz capture, DRDY rate) assume the guest gets a core.
+read -r LOAD0 _ </proc/loadavg
+if awk -v l="$LOAD0" -v n="$(nproc)" 'BEGIN { exit !(l > 1.5 * n) }'; then
+	say "WARNING: host load $LOAD0 on $(nproc) cores: software emulation will be starved and the timing checks may fail"
+fi
 
 for tag in $KERNELS; do
 	kv=KVER_$tag
@@ -235,6 +253,8 @@ for s in "${SUMMARY[@]}"; do
 	say "$s"
 done
 say "logs in $OUT_BASE/<kver>/{console.log,results/}"
+read -r LOAD1 _ </proc/loadavg
+say "host load average at start $LOAD0, at end $LOAD1 ($(nproc) cores)"
 say "$TOTAL_PASS passed, $TOTAL_FAIL failed"
 say "wall time $(($(date +%s) - START)) s"
 exit $status

@@ -15,3 +15,8 @@ else
 fi
 check "part 1501 binds" attach 1501
 check "iio_info lists adxc1501" sh -c 'iio_info | grep -q adxc1501'
+
+# How slow this guest is today: the suites' timeouts and rates depend on it.
+t0=$EPOCHREALTIME
+for i in 1 2 3 4 5 6 7 8 9 10; do /bin/true; done
+note "10 execs of /bin/true: $(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.0f ms", (b - a) * 1000 }')"

@@ -9,7 +9,7 @@ load_driver >/dev/null 2>&1
 load_emul >/dev/null 2>&1
 
 s16() { local v=$(($1)); [ $v -gt 32767 ] && v=$((v - 65536)); echo $v; }
-rd() { cat "$dev/$1" 2>&1; }
+rd() { rd_file "$dev/$1"; }
 
 # Values no default produces, so that a read from the wrong register shows.
 declare -A STATIC=([accel_x]=1234 [accel_y]=-2345 [accel_z]=15000 [gyro_z]=-800 [temp]=500)
@@ -83,6 +83,7 @@ for part in 1501 1500; do
 	else
 		ok "calibbias out of s16 refused"
 	fi
+	note "iio_attr -c adxc$part anglvel_z raw: $(iio_attr -c "adxc$part" anglvel_z raw 2>&1 | tr '\n' '|')"
 	check_eq "iio_attr reads anglvel_z raw" "${STATIC[gyro_z]}" "$(iio_attr -q -i -c "adxc$part" anglvel_z raw 2>&1)"
 	check_eq "iio_attr reads sampling_frequency" "$(rd sampling_frequency)" \
 		"$(iio_attr -q -d "adxc$part" sampling_frequency 2>&1)"

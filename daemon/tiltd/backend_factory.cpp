@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+// The backend the settings name. The dummy's scenario spec (--dummy-scenario,
+// [sensor] dummy_scenario) is a comma-separated list of key=value:
+//   demo                  the library's demo scenario (ramps, drive-off, roll)
+//   pitch=DEG, roll=DEG   a fixed orientation (default level)
+//   gravity=X:Y:Z         a fixed gravity vector in g (sensor frame), e.g. 1:0:0 for +x
+//   temp=C, ramp=C_PER_MIN die temperature and its ramp
+//   vibration=G@HZ        sinusoidal vibration on every axis
+//   axes=2|3              ADXC1500 (2) or ADXC1501 (3, default)
+//   loss=S                the device is lost after S seconds (reconnects 100 ms later)
+//   duration=S            end of data after S seconds
+#include <cstdlib>
+#include <sstream>
+
+#include "manager.hpp"
+#include "tilt/dummy_backend.hpp"
+#include "tilt/error.hpp"
+#include "tilt/iio_backend.hpp"
+#include "tilt/replay_backend.hpp"
+
+namespace tiltd {
+
+namespace {
+
+double number(const std::string &key, const std::string &v)
+{
+	char *end = nullptr;
+	const double d = std::strtod(v.c_str(), &end);
+	if (v.empty() || *end != '\0')
+		throw tilt::backend_error("dummy scenario: " + key + "=" + v + " is not a number");
+	return d;
+}
+
+std::chrono::nanoseconds seconds(const std::string &key, const std::string &v)
+{
+	return std::chrono::duration_cast<std::chrono::nanoseconds>(
+		std::chrono::duration<double>(number(key, v)));
+}
+
+} // namespace
+
+tilt::dummy_config parse_dummy_scenario(const std::string &spec, unsigned long seed, double rate)
+{
+	tilt::dummy_config c;
+	c.seed = seed;
+	c.paced = true;
+	if (rate > 0.0)
+		c.sample_rate_hz = rate;
+	std::istringstream in(spec);
+	std::string item;
+	while (std::getline(in, item, ',')) {
+		while (!item.empty() && item.front() == ' ')
+			item.erase(item.begin());
+		if (item.empty())
+			continue;
+		const auto eq = item.find('=');
+		const std::string key = item.substr(0, eq);
+		const std::string value = eq == std::string::npos ? "" : item.substr(eq + 1);
+		if (key == "demo" && eq == std::string::npos) {
+			c.scenario = tilt::demo_scenario();
+		} else if (key == "pitch") {
+			c.start.pitch = tilt::degrees(number(key, value));
+		} else if (key == "roll") {
+			c.start.roll = tilt::degrees(number(key, value));
+		} else if (key == "gravity") {
+			std::array<tilt::g_force, 3> g{};
+			std::istringstream gs(value);
+			std::string part;
+			std::size_t i = 0;
+			while (std::getline(gs, part, ':')) {
+				if (i == 3)
+					throw tilt::backend_error("dummy scenario: gravity needs X:Y:Z");
+				g[i++] = tilt::g_force(number(key, part));
+			}
+			if (i != 3)
+				throw tilt::backend_error("dummy scenario: gravity needs X:Y:Z");
+			c.gravity = g;
+		} else if (key == "temp") {
+			c.temperature = tilt::celsius(number(key, value));
+		} else if (key == "ramp") {
+			c.temperature_ramp_c_per_min = number(key, value);
+		} else if (key == "vibration") {
+			const auto at = value.find('@');
+			if (at == std::string::npos)
+				throw tilt::backend_error("dummy scenario: vibration needs G@HZ");
+			const double a = number(key, value.substr(0, at));
+			c.vib.amplitude = {tilt::g_force(a), tilt::g_force(a), tilt::g_force(a)};
+			c.vib.frequency_hz = number(key, value.substr(at + 1));
+		} else if (key == "axes") {
+			const double a = number(key, value);
+			if (a != 2.0 && a != 3.0)
+				throw tilt::backend_error("dummy scenario: axes must be 2 or 3");
+			c.accel_axes = static_cast<unsigned>(a);
+		} else if (key == "loss") {
+			c.device_loss_at = seconds(key, value);
+		} else if (key == "duration") {
+			c.duration = seconds(key, value);
+		} else {
+			throw tilt::backend_error("dummy scenario: unknown item '" + item +
+						  "' (known: demo, pitch, roll, gravity, temp, ramp, "
+						  "vibration, axes, loss, duration)");
+		}
+	}
+	return c;
+}
+
+std::unique_ptr<tilt::backend> make_backend(const settings &s)
+{
+	switch (s.backend) {
+	case backend_kind::iio: {
+		tilt::iio_options o;
+		o.uri = s.uri;
+		o.device = s.device;
+		o.sample_rate_hz = s.sample_rate;
+		return std::make_unique<tilt::iio_backend>(o);
+	}
+	case backend_kind::dummy:
+		return std::make_unique<tilt::dummy_backend>(
+			parse_dummy_scenario(s.dummy_scenario, s.dummy_seed, s.sample_rate));
+	case backend_kind::replay:
+		if (s.replay_file.empty())
+			throw tilt::backend_error("the replay backend needs a file (--replay-file, "
+						  "[sensor] replay_file)");
+		return std::make_unique<tilt::replay_backend>(s.replay_file);
+	}
+	throw tilt::backend_error("unknown backend");
+}
+
+} // namespace tiltd

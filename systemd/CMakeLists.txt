@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: MIT
+# The service, its user, its bus policy and activation, and the default settings.
+# Standard paths under the install prefix (/usr); the configuration goes to /etc.
+set(TILT_SYSTEMD_UNITDIR "lib/systemd/system" CACHE STRING "systemd system units, relative to the prefix")
+set(TILT_SYSUSERSDIR "lib/sysusers.d" CACHE STRING "sysusers.d, relative to the prefix")
+set(TILT_SYSCONFDIR "/etc" CACHE PATH "where tiltd.conf goes (absolute)")
+
+install(FILES tiltd.service DESTINATION ${TILT_SYSTEMD_UNITDIR})
+install(FILES tiltd.sysusers DESTINATION ${TILT_SYSUSERSDIR} RENAME tiltd.conf)
+install(FILES org.tiltd.Tilt1.conf DESTINATION ${CMAKE_INSTALL_DATADIR}/dbus-1/system.d)
+install(FILES org.tiltd.Tilt1.service
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/dbus-1/system-services)
+install(FILES tiltd.conf DESTINATION ${TILT_SYSCONFDIR}/tiltd)

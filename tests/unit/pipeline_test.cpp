@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: MIT
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "synthetic_part.hpp"
+#include "tilt/calibrate.hpp"
+#include "tilt/mount.hpp"
+#include "tilt/pipeline.hpp"
+
+using namespace tilt;
+using namespace std::chrono_literals;
+
+namespace {
+
+double rad(double d) { return d * std::numbers::pi / 180; }
+
+// The specific force of a vehicle at rest with this pitch and roll.
+std::array<g_force, 3> at_attitude(double pitch, double roll)
+{
+	return {g_force(std::sin(rad(pitch))), g_force(std::cos(rad(pitch)) * std::sin(rad(roll))),
+		g_force(std::cos(rad(pitch)) * std::cos(rad(roll)))};
+}
+
+struct bench {
+	test::synthetic_part part;
+	std::mt19937_64 rng{99};
+	std::chrono::nanoseconds t{};
+
+	sample read(const std::array<g_force, 3> &e, double temp, double rate = 0.0)
+	{
+		std::normal_distribution<double> n(0.0, part.noise_rms);
+		sample s;
+		s.time = t;
+		t += 1ms;
+		s.accel_axes = part.truth.accel_axes;
+		s.accel = part.raw(e, celsius(temp));
+		for (unsigned i = 0; i < s.accel_axes; ++i)
+			s.accel[i] += g_force(n(rng));
+		s.temperature = celsius(temp);
+		s.yaw_rate = deg_per_s(rate);
+		return s;
+	}
+
+	calibration calibrate_part()
+	{
+		std::vector<capture_result> caps;
+		for (double temp : {-40.0, 25.0, 85.0})
+			for (const char *w : {"+x", "-x", "+y", "-y", "level", "-z"})
+				caps.push_back(part.capture(parse_position(w), celsius(temp)));
+		for (const char *w : {"angle:-60", "angle:-30", "angle:30", "angle:60"})
+			caps.push_back(part.capture(parse_position(w), celsius(25)));
+		calibrate_options opt;
+		opt.accel_axes = part.truth.accel_axes;
+		return calibrate(caps, opt);
+	}
+};
+
+} // namespace
+
+TEST(Pipeline, CachedAffineMatchesCalibrationApply)
+{
+	bench b;
+	b.part.truth = test::awkward_truth(true, true, true);
+	const auto cal = b.calibrate_part();
+	pipeline_config cfg;
+	cfg.average_n = 1;
+	pipeline p(cfg, cal);
+	for (double temp : {-30.0, 25.0, 60.0}) {
+		const auto s = b.read(at_attitude(12, -7), temp);
+		p.push(s);
+		const auto want = cal.apply(s.accel, s.temperature);
+		const auto got = p.mean_accel();
+		for (std::size_t i = 0; i < 3; ++i)
+			EXPECT_NEAR(got[i].value(), want[i].value(), 1e-13);
+	}
+}
+
+TEST(Pipeline, EndToEndCalibratedAnglesAndAccuracy)
+{
+	bench b;
+	b.part.truth = test::awkward_truth(true, true, true);
+	b.part.noise_rms = 0.004;
+	pipeline_config cfg;
+	cfg.average_n = 100;
+	pipeline raw(cfg);
+	pipeline p(cfg, b.calibrate_part());
+	for (double temp : {-20.0, 25.0, 70.0}) {
+		p.reset();
+		raw.reset();
+		bool ready = false;
+		for (int i = 0; i < 300; ++i) {
+			const auto s = b.read(at_attitude(8, -4), temp);
+			ready = p.push(s);
+			raw.push(s);
+		}
+		EXPECT_TRUE(ready);
+		const auto r = p.current_reading();
+		EXPECT_TRUE(r.stationary);
+		EXPECT_EQ(r.averaged, 100u);
+		EXPECT_NEAR(r.pitch.value(), 8.0, 0.05) << temp;
+		EXPECT_NEAR(r.roll.value(), -4.0, 0.05) << temp;
+		EXPECT_NEAR(r.noise_rms.value(), 4.0, 1.0);
+		EXPECT_EQ(r.temperature, celsius(temp));
+		EXPECT_EQ(r.time, b.t - 1ms);
+		// The estimate covers the actual error, and is far tighter than uncalibrated.
+		const auto u = raw.current_reading();
+		EXPECT_GT(std::fabs(u.pitch.value() - 8.0) + std::fabs(u.roll.value() + 4.0), 0.3);
+		EXPECT_GT(r.accuracy.value(), std::fabs(r.pitch.value() - 8.0));
+		EXPECT_LT(r.accuracy.value(), 1.0);
+		EXPECT_GT(u.accuracy.value(), 7.0);
+	}
+}
+
+TEST(Pipeline, MotionRestartsTheMean)
+{
+	bench b;
+	b.part.truth = test::awkward_truth(false, false, false);
+	b.part.noise_rms = 0.002;
+	pipeline_config cfg;
+	cfg.average_n = 200;
+	cfg.stationarity.settle = 20;
+	pipeline p(cfg, b.calibrate_part());
+	for (int i = 0; i < 300; ++i)
+		p.push(b.read(at_attitude(0, 0), 25));
+	EXPECT_EQ(p.current_reading().averaged, 200u);
+	// Driving onto a ramp: rotation, then the new attitude.
+	for (int i = 0; i < 50; ++i)
+		p.push(b.read(at_attitude(0.2 * i, 0), 25, 10.0));
+	auto r = p.current_reading();
+	EXPECT_FALSE(r.stationary);
+	EXPECT_EQ(r.yaw_rate.value(), 10.0);
+	EXPECT_EQ(p.motion_events(), 1u);
+	std::size_t settled_at = 0;
+	for (int i = 0; i < 400; ++i) {
+		p.push(b.read(at_attitude(10, 0), 25));
+		r = p.current_reading();
+		if (r.stationary && !settled_at)
+			settled_at = r.averaged;
+		if (r.stationary) { // no sample of the flat ground or the motion in the mean
+			ASSERT_NEAR(r.pitch.value(), 10.0, 0.05) << i;
+		}
+	}
+	EXPECT_EQ(settled_at, 1u);
+	EXPECT_EQ(r.averaged, 200u);
+}
+
+TEST(Pipeline, BlockModeAndCalibrationSwap)
+{
+	bench b;
+	b.part.truth = test::awkward_truth(false, false, false);
+	pipeline_config cfg;
+	cfg.mode = averaging_mode::block;
+	cfg.average_n = 50;
+	pipeline p(cfg);
+	int completed = 0;
+	for (int i = 0; i < 149; ++i)
+		completed += p.push(b.read(at_attitude(5, 0), 25)) ? 1 : 0;
+	EXPECT_EQ(completed, 2);
+	EXPECT_EQ(p.current_reading().averaged, 50u);
+	const double uncal = p.current_reading().pitch.value();
+	EXPECT_GT(std::fabs(uncal - 5.0), 0.3); // 15 mg offset, 3 % gain
+	p.set_calibration(b.calibrate_part());
+	EXPECT_EQ(p.current_reading().averaged, 0u);
+	for (int i = 0; i < 50; ++i)
+		p.push(b.read(at_attitude(5, 0), 25));
+	EXPECT_NEAR(p.current_reading().pitch.value(), 5.0, 1e-6);
+	EXPECT_EQ(p.current_calibration().steps & step_six_position, step_six_position);
+}
+
+TEST(Pipeline, MountMatrixAndTwoAxisPart)
+{
+	bench b;
+	b.part.truth = test::awkward_truth(false, false, false);
+	b.part.truth.accel_axes = 2;
+	pipeline_config cfg;
+	cfg.average_n = 10;
+	// Sensor turned 90° about z: its y axis points forward.
+	cfg.mount = parse_mount_matrix("0, 1, 0; -1, 0, 0; 0, 0, 1");
+	const auto cal = b.calibrate_part();
+	pipeline p(cfg, cal);
+	// Vehicle pitch 6°, roll 3° in sensor frame = mountᵀ · vehicle vector.
+	const auto v = at_attitude(6, 3);
+	const auto s = to_vehicle(transpose(cfg.mount), v);
+	for (int i = 0; i < 10; ++i)
+		p.push(b.read(s, 25));
+	const auto r = p.current_reading();
+	EXPECT_NEAR(r.pitch.value(), 6.0, 1e-6);
+	EXPECT_NEAR(r.roll.value(), 3.0, 1e-6);
+	// An impossible reading for a 2-axis part (x² + y² > 1): accuracy unknown.
+	pipeline q(pipeline_config{}, calibration{});
+	sample bad;
+	bad.accel_axes = 2;
+	bad.accel = {g_force(0.9), g_force(0.8), g_force(0)};
+	q.push(bad);
+	EXPECT_EQ(q.current_reading().accuracy.value(), 90.0);
+}
+
+TEST(Pipeline, NoSampleNoReading)
+{
+	pipeline p;
+	const auto r = p.current_reading();
+	EXPECT_EQ(r.averaged, 0u);
+	EXPECT_EQ(p.samples(), 0u);
+}

@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+// The daemon's capture state machine, fed with simulated samples.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "capture_session.hpp"
+#include "manager.hpp"
+#include "tilt/dummy_backend.hpp"
+
+using namespace tiltd;
+using namespace std::chrono;
+
+namespace {
+tilt::sample at_rest(std::uint64_t i, double x = 0.0, double z = 1.0)
+{
+	tilt::sample s;
+	s.time = milliseconds(i);
+	s.accel = {tilt::g_force(x), tilt::g_force(0.0), tilt::g_force(z)};
+	return s;
+}
+} // namespace
+
+TEST(TiltdCapture, CompletesWithRateLimitedProgress)
+{
+	capture_session c(tilt::parse_position("level"), 500, {}, seconds(10), milliseconds(100));
+	std::size_t signals = 0;
+	capture_step last;
+	std::uint64_t i = 0;
+	// 1 kHz samples, clock advancing with them: 0.5 s of capture.
+	for (; i < 2000 && !last.finished; ++i) {
+		last = c.push(at_rest(i), milliseconds(i));
+		signals += last.progress_due;
+	}
+	ASSERT_TRUE(last.finished);
+	EXPECT_EQ(c.state(), tilt::capture_state::done);
+	EXPECT_TRUE(last.progress_due) << "the final progress always goes out";
+	EXPECT_GE(signals, 5u);
+	EXPECT_LE(signals, 7u) << "~10/s over 0.5 s";
+	const auto r = c.result();
+	EXPECT_EQ(r.samples, 500u);
+	EXPECT_NEAR(r.mean[2].value(), 1.0, 1e-12);
+	EXPECT_EQ(c.position_name(), "level");
+	// After completion further samples change nothing.
+	EXPECT_FALSE(c.push(at_rest(i), milliseconds(i)).progress_due);
+}
+
+TEST(TiltdCapture, MotionRestartsAndIsReportedAtOnce)
+{
+	capture_session c(tilt::parse_position("+x"), 200, {}, seconds(10), seconds(100));
+	std::uint64_t i = 0;
+	EXPECT_TRUE(c.push(at_rest(i++, 1.0, 0.0), milliseconds(0)).progress_due);
+	for (; i < 100; ++i)
+		EXPECT_FALSE(c.push(at_rest(i, 1.0, 0.0), milliseconds(0)).progress_due);
+	EXPECT_EQ(c.progress().done, 100u);
+	// A jolt: large yaw rate.
+	bool restart_reported = false;
+	for (std::uint64_t k = 0; k < 20; ++k, ++i) {
+		auto s = at_rest(i, 1.0, 0.0);
+		s.yaw_rate = tilt::deg_per_s(50.0);
+		restart_reported = c.push(s, milliseconds(0)).progress_due || restart_reported;
+	}
+	EXPECT_TRUE(restart_reported);
+	EXPECT_GE(c.progress().restarts, 1u);
+	EXPECT_LT(c.progress().done, 100u);
+	capture_step st;
+	for (std::uint64_t k = 0; k < 5000 && !st.finished; ++k, ++i)
+		st = c.push(at_rest(i, 1.0, 0.0), milliseconds(0));
+	EXPECT_EQ(c.state(), tilt::capture_state::done);
+}
+
+TEST(TiltdCapture, ContinuousMotionFails)
+{
+	capture_session c(tilt::parse_position("level"), 100, {}, seconds(2), milliseconds(100));
+	capture_step st;
+	std::uint64_t i = 0;
+	for (; i < 10000 && !st.finished; ++i) {
+		auto s = at_rest(i);
+		s.yaw_rate = tilt::deg_per_s(30.0);
+		st = c.push(s, milliseconds(i));
+	}
+	ASSERT_TRUE(st.finished);
+	EXPECT_EQ(c.state(), tilt::capture_state::failed);
+	EXPECT_FALSE(c.failure().empty());
+	EXPECT_LT(i, 2100u) << "fails after the 2 s timeout of sample time";
+}
+
+TEST(TiltdCapture, SimulatedPartGivesItsGravity)
+{
+	auto cfg = parse_dummy_scenario("gravity=0:0:-1", 7, 1000.0);
+	cfg.paced = false;
+	tilt::dummy_backend b(cfg);
+	capture_session c(tilt::parse_position("-z"), 300, {}, seconds(10), milliseconds(100));
+	capture_step st;
+	while (!st.finished)
+		(void)b.read([&](const tilt::sample &s) { st = c.push(s, s.time); }, 1);
+	ASSERT_EQ(c.state(), tilt::capture_state::done);
+	EXPECT_NEAR(c.result().mean[2].value(), -1.0, 0.1);
+}
+
+TEST(TiltdDummyScenario, SpecIsParsedAndErrorsAreNamed)
+{
+	const auto c = parse_dummy_scenario("pitch=3, roll=-2,temp=40,axes=2,loss=5", 3, 500.0);
+	EXPECT_EQ(c.start.pitch.value(), 3.0);
+	EXPECT_EQ(c.start.roll.value(), -2.0);
+	EXPECT_EQ(c.temperature.value(), 40.0);
+	EXPECT_EQ(c.accel_axes, 2u);
+	EXPECT_EQ(c.sample_rate_hz, 500.0);
+	EXPECT_TRUE(c.paced);
+	ASSERT_TRUE(c.device_loss_at.has_value());
+	EXPECT_EQ(*c.device_loss_at, seconds(5));
+	EXPECT_FALSE(parse_dummy_scenario("demo", 1, 0).scenario.empty());
+	EXPECT_THROW((void)parse_dummy_scenario("gravity=1:0", 1, 0), tilt::backend_error);
+	EXPECT_THROW((void)parse_dummy_scenario("pitch=up", 1, 0), tilt::backend_error);
+	EXPECT_THROW((void)parse_dummy_scenario("wobble=1", 1, 0), tilt::backend_error);
+}
