@@ -67,7 +67,8 @@
   <!-- Privileged (root and group tilt): calibration on the bench or in a chamber.
        Errors: org.tiltd.Error.InvalidArgument, .Busy, .NoSensor, .NotStationary,
        .Cancelled, .NotEnoughCaptures, .InvalidCalibration, .NothingPending,
-       .StoreFailed. -->
+       .StoreFailed, .AccessDenied (caller not root, not the daemon's user,
+       not in group tilt). -->
   <interface name="org.tiltd.Tilt1.Calibration">
     <!-- Average `samples` stationary samples with the part in `position` and keep
          the capture; the temperature is recorded from the sensor. Replies when the

@@ -244,6 +244,7 @@ struct adxc1500_chip_info {
  * @burst_rx:		burst answer, DMA-safe and apart from @reg_rx as the
  *			trigger handler runs without @lock
  * @burst_tx:		burst command frame
+ * @burst_frame_rx:	answer that comes with @burst_tx
  */
 struct adxc1500_state {
 	struct spi_device *spi;
@@ -268,6 +269,7 @@ struct adxc1500_state {
 	__be32 reg_rx[3];
 	__be16 burst_rx[ADXC1500_BURST_WORDS] __aligned(IIO_DMA_MINALIGN);
 	__be32 burst_tx;
+	__be32 burst_frame_rx;
 };
 
 static void adxc1500_count(struct adxc1500_state *st, enum adxc1500_counter c)
@@ -566,12 +568,13 @@ static int adxc1500_read_status(struct adxc1500_state *st, u16 *status)
 }
 
 /* The answer to a write is what the register now holds */
-static int adxc1500_write_reg(struct adxc1500_state *st, u8 reg, u16 val)
+static int __adxc1500_write_reg(struct adxc1500_state *st, u8 reg, u16 val,
+				bool allow_nok)
 {
 	u16 readback;
 	int ret;
 
-	ret = adxc1500_xfer(st, reg, true, val, &readback, false);
+	ret = adxc1500_xfer(st, reg, true, val, &readback, allow_nok);
 	if (ret)
 		return ret;
 
@@ -583,6 +586,11 @@ static int adxc1500_write_reg(struct adxc1500_state *st, u8 reg, u16 val)
 	}
 
 	return 0;
+}
+
+static int adxc1500_write_reg(struct adxc1500_state *st, u8 reg, u16 val)
+{
+	return __adxc1500_write_reg(st, reg, val, false);
 }
 
 /* COMMAND is write-only: its echo is 0 and no readback */
@@ -1013,6 +1021,7 @@ static irqreturn_t adxc1500_trigger_handler(int irq, void *p)
 	const struct iio_chan_spec *chan;
 	u16 crc, status, cntr;
 	unsigned int i, n = 0;
+	u32 frame;
 	int ret;
 
 	ret = spi_sync(st->spi, &st->burst_msg);
@@ -1039,6 +1048,20 @@ static irqreturn_t adxc1500_trigger_handler(int irq, void *p)
 		adxc1500_count(st, ADXC1500_CNT_GAPS);
 	st->last_cntr = cntr;
 	st->cntr_valid = true;
+
+	/*
+	 * The command frame brought the answer to the frame before it: its
+	 * state vector says whether the part is in its fault state. A corrupt
+	 * answer says nothing about this sample, the CRC16 vouches for that.
+	 */
+	frame = be32_to_cpu(st->burst_frame_rx);
+	if (adxc1500_crc4_ok(frame) &&
+	    FIELD_GET(ADXC1500_SPI_SV_MSK, frame) == ADXC1500_SV_NOK) {
+		adxc1500_count(st, ADXC1500_CNT_SV);
+		dev_warn_ratelimited(&st->spi->dev,
+				     "sample dropped, device fault state\n");
+		goto out;
+	}
 
 	status = be16_to_cpu(st->burst_rx[ADXC1500_BURST_STATUS]);
 	if (status & ADXC1500_STATUS_FAULT_MSK) {
@@ -1080,7 +1103,10 @@ static const struct iio_buffer_setup_ops adxc1500_buffer_ops = {
 	.preenable = adxc1500_buffer_preenable,
 };
 
-/* DRDY pulses only while our own trigger is in use */
+/*
+ * DRDY pulses only while our own trigger is in use. A part in its fault
+ * state (SV=NOK) still takes the write: stopping must work then most of all.
+ */
 static int adxc1500_set_trigger_state(struct iio_trigger *trig, bool enable)
 {
 	struct adxc1500_state *st = iio_trigger_get_drvdata(trig);
@@ -1093,9 +1119,16 @@ static int adxc1500_set_trigger_state(struct iio_trigger *trig, bool enable)
 	if (enable)
 		config |= ADXC1500_CONFIG_DRDY_EN_MSK;
 
-	ret = adxc1500_write_reg(st, ADXC1500_CONFIG_REG, config);
-	if (ret)
+	ret = __adxc1500_write_reg(st, ADXC1500_CONFIG_REG, config, true);
+	if (ret && enable)
 		return ret;
+
+	/*
+	 * The IIO core keeps a consumer attached to a trigger that fails to
+	 * stop, so never fail that: DRDY pulses without a consumer do no harm.
+	 */
+	if (ret)
+		dev_warn(&st->spi->dev, "failed to stop DRDY: %d\n", ret);
 	st->config = config;
 
 	return 0;
@@ -1157,6 +1190,7 @@ static void adxc1500_prepare_xfers(struct adxc1500_state *st)
 	/* The command never changes: build it once */
 	st->burst_tx = adxc1500_frame(ADXC1500_BURST_CMD_REG, false, 0);
 	st->burst_xfer[0].tx_buf = &st->burst_tx;
+	st->burst_xfer[0].rx_buf = &st->burst_frame_rx;
 	st->burst_xfer[0].len = sizeof(st->burst_tx);
 	st->burst_xfer[0].cs_change = 1;
 	st->burst_xfer[0].cs_change_delay.value = ADXC1500_BURST_CS_HIGH_US;
@@ -1333,8 +1367,9 @@ static int adxc1500_suspend(struct device *dev)
 	guard(mutex)(&st->lock);
 
 	/* Quiet DRDY; st->config keeps the value resume puts back */
-	return adxc1500_write_reg(st, ADXC1500_CONFIG_REG,
-				  st->config & ~ADXC1500_CONFIG_DRDY_EN_MSK);
+	return __adxc1500_write_reg(st, ADXC1500_CONFIG_REG,
+				    st->config & ~ADXC1500_CONFIG_DRDY_EN_MSK,
+				    true);
 }
 
 /* The part may have lost power: wait for it, then put everything back */

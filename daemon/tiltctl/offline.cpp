@@ -34,6 +34,7 @@ void add_offline_commands(CLI::App &app, context &ctx)
 	add_budget_command(app, ctx);
 	add_simulate_command(app, ctx);
 	add_calibrate_command(app, ctx);
+	add_replay_command(app, ctx);
 }
 
 } // namespace tiltctl

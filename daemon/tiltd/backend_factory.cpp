@@ -44,6 +44,9 @@ tilt::dummy_config parse_dummy_scenario(const std::string &spec, unsigned long s
 	tilt::dummy_config c;
 	c.seed = seed;
 	c.paced = true;
+	// 20 wakeups per second, like the IIO backend's batches: the daemon's cost
+	// is per wakeup, not per sample.
+	c.tick = std::chrono::milliseconds(50);
 	if (rate > 0.0)
 		c.sample_rate_hz = rate;
 	std::istringstream in(spec);

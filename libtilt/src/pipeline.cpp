@@ -56,19 +56,6 @@ bool pipeline::push(const sample &s)
 	if (!cached_ || std::fabs(temp - cached_t_) > cfg_.coefficient_step.value())
 		refresh_coefficients(temp);
 
-	const double x = s.accel[0].value();
-	const double y = s.accel[1].value();
-	const double z = s.accel[2].value();
-	std::array<double, 3> a;
-#pragma GCC unroll 3
-	for (std::size_t i = 0; i < 3; ++i)
-		a[i] = m_[i][0] * x + m_[i][1] * y + m_[i][2] * z + t_[i];
-	if (!linear_only_) {
-#pragma GCC unroll 3
-		for (std::size_t i = 0; i < 3; ++i)
-			a[i] -= (k2_[i] + k3_[i] * a[i]) * a[i] * a[i];
-	}
-
 	// Both transitions restart the mean: a resting mean never holds a sample
 	// from the motion before it, a moving one none from the rest.
 	detector_.push(s);
@@ -80,10 +67,26 @@ bool pipeline::push(const sample &s)
 	yaw_rate_ = s.yaw_rate.value();
 	axes_ = s.accel_axes;
 	++samples_;
+	// The raw vector is averaged; the calibration is applied to the mean (see
+	// mean_accel()): at a fixed temperature it is affine, so it commutes with
+	// the mean exactly, and the linearity term differs by (k2 + 3·k3·a)·σ², a
+	// few 1e-7 g at 4 mg of noise. This keeps push() to the averaging itself.
+	const std::array<double, 3> raw{s.accel[0].value(), s.accel[1].value(), s.accel[2].value()};
 	if (cfg_.mode == averaging_mode::block)
-		return block_.push(a);
-	window_.push(a);
+		return block_.push(raw);
+	window_.push(raw);
 	return window_.full();
+}
+
+std::array<double, 3> pipeline::correct(const std::array<double, 3> &raw) const
+{
+	std::array<double, 3> a;
+	for (std::size_t i = 0; i < 3; ++i)
+		a[i] = m_[i][0] * raw[0] + m_[i][1] * raw[1] + m_[i][2] * raw[2] + t_[i];
+	if (!linear_only_)
+		for (std::size_t i = 0; i < 3; ++i)
+			a[i] -= (k2_[i] + k3_[i] * a[i]) * a[i] * a[i];
+	return a;
 }
 
 std::array<g_force, 3> pipeline::mean_accel() const
@@ -93,7 +96,8 @@ std::array<g_force, 3> pipeline::mean_accel() const
 		m = block_.blocks() ? block_.block() : block_.partial();
 	else
 		m = window_.mean();
-	return {g_force(m[0]), g_force(m[1]), g_force(m[2])};
+	const auto a = correct(m);
+	return {g_force(a[0]), g_force(a[1]), g_force(a[2])};
 }
 
 reading pipeline::current_reading() const
@@ -108,15 +112,24 @@ reading pipeline::current_reading() const
 
 	double var = 0.0;
 	const unsigned n = std::min(axes_, 3u);
-	if (cfg_.mode == averaging_mode::block) {
-		r.averaged = block_.blocks() ? block_.size() : block_.filling();
-		for (unsigned i = 0; i < n; ++i)
-			var = std::max(var, block_.noise(i).sample_rms * block_.noise(i).sample_rms);
-	} else {
-		r.averaged = window_.size();
-		for (unsigned i = 0; i < n; ++i)
-			var = std::max(var, window_.variance(i));
+	for (unsigned i = 0; i < n; ++i) {
+		double v;
+		if (cfg_.mode == averaging_mode::block) {
+			const double rms = block_.noise(i).sample_rms;
+			v = rms * rms;
+		} else {
+			v = window_.variance(i);
+		}
+		// The variance of the raw axis, in corrected units: the gain and
+		// cross-axis scale it by the row of the affine map (axes uncorrelated).
+		double scale = 0.0;
+		for (unsigned j = 0; j < n; ++j)
+			scale += m_[i][j] * m_[i][j];
+		var = std::max(var, v * (samples_ && cached_ ? scale : 1.0));
 	}
+	r.averaged = cfg_.mode == averaging_mode::block
+			     ? (block_.blocks() ? block_.size() : block_.filling())
+			     : window_.size();
 	r.noise_rms = to_mg(g_force(std::sqrt(var)));
 	if (r.averaged == 0)
 		return r;

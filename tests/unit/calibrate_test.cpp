@@ -121,7 +121,9 @@ TEST(Calibrate, FlipOfATwoAxisPartWithTwoTemperaturePoints)
 	const auto cal = calibrate(caps, opt);
 	EXPECT_EQ(cal.steps, step_flip | step_temp_offset | step_temp_gain);
 	EXPECT_EQ(cal.accel_axes, 2u);
-	EXPECT_LT(worst_mg(cal, part, 2, {0, 25, 70, 100}), 1e-6);
+	// Captures of a point lie up to 0.4 °C apart and are treated as taken at the
+	// point's mean: 1.5e-4 g/°C × 0.4 °C = 0.06 mg is the floor here.
+	EXPECT_LT(worst_mg(cal, part, 2, {0, 25, 70, 100}), 0.15);
 	EXPECT_EQ(cal.axis[2], axis_calibration{});
 }
 

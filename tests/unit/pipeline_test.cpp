@@ -139,7 +139,10 @@ TEST(Pipeline, MotionRestartsTheMean)
 		if (r.stationary && !settled_at)
 			settled_at = r.averaged;
 		if (r.stationary) { // no sample of the flat ground or the motion in the mean
-			ASSERT_NEAR(r.pitch.value(), 10.0, 0.05) << i;
+			// 6σ of the mean of `averaged` samples of 2 mg, in degrees.
+			const double tol = 0.01 + 6 * 0.002 / std::sqrt(static_cast<double>(r.averaged)) *
+							 180 / std::numbers::pi;
+			ASSERT_NEAR(r.pitch.value(), 10.0, tol) << i;
 		}
 	}
 	EXPECT_EQ(settled_at, 1u);

@@ -7,6 +7,7 @@
 #include "capture_session.hpp"
 #include "manager.hpp"
 #include "tilt/dummy_backend.hpp"
+#include "tilt/error.hpp"
 
 using namespace tiltd;
 using namespace std::chrono;

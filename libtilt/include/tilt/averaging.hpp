@@ -197,15 +197,31 @@ public:
 	}
 
 private:
+	// Re-centre the stored values on their mean, then sum them exactly. Without
+	// the re-centring a window that started far from where the signal now is
+	// (another orientation) would keep large shifted values and lose the
+	// variance's digits to cancellation.
 	void recompute()
 	{
 		since_exact_ = 0;
+		if (count_ == 0)
+			return;
+		value_type centre{};
+		for (std::size_t i = 0; i < count_; ++i)
+			for (std::size_t c = 0; c < C; ++c)
+				centre[c] += ring_[i][c];
+		for (std::size_t c = 0; c < C; ++c) {
+			centre[c] /= static_cast<double>(count_);
+			shift_[c] += centre[c];
+		}
 		value_type s{};
 		value_type q{};
 		for (std::size_t i = 0; i < count_; ++i)
 			for (std::size_t c = 0; c < C; ++c) {
-				s[c] += ring_[i][c];
-				q[c] += ring_[i][c] * ring_[i][c];
+				const double d = ring_[i][c] - centre[c];
+				ring_[i][c] = d;
+				s[c] += d;
+				q[c] += d * d;
 			}
 		sum_ = s;
 		sq_ = q;

@@ -3,8 +3,11 @@
 //   calibration → temperature compensation → stationarity-gated averaging →
 //   inclination (through the mount matrix) → accuracy.
 // Pure and deterministic: no I/O, no clock, no allocation after construction.
-// push() is the hot path and does only the arithmetic that must happen per
-// sample; trigonometry and the accuracy estimate run in current_reading().
+// push() is the hot path and does only what must happen per sample (stationarity
+// and the sums of the mean); the calibration (affine at a given temperature, so
+// it commutes with the mean), trigonometry and the accuracy estimate run on the
+// mean in current_reading(). Temperature-dependent coefficients are cached and
+// re-evaluated when the temperature moves by more than coefficient_step.
 #pragma once
 
 #include <array>
@@ -68,6 +71,7 @@ public:
 
 private:
 	void refresh_coefficients(double t);
+	[[nodiscard]] std::array<double, 3> correct(const std::array<double, 3> &raw) const;
 	void restart_mean();
 
 	pipeline_config cfg_;
@@ -75,8 +79,8 @@ private:
 	stationarity_detector detector_;
 	running_mean<3> window_;
 	block_mean<3> block_;
-	// The calibration at the cached temperature as an affine map a = m·raw + t;
-	// then the linearity term when any axis has one.
+	// The calibration at the cached temperature as an affine map a = m·raw + t,
+	// then the linearity term when any axis has one. Means are of raw samples.
 	std::array<std::array<double, 3>, 3> m_{};
 	std::array<double, 3> t_{};
 	std::array<double, 3> k2_{};

@@ -178,7 +178,7 @@ static ssize_t adxc_param_read(struct file *file, char __user *ubuf,
 
 	if (p->id == ADXC_P_ATTACH) {
 		mutex_lock(&emul->ctl_lock);
-		v = emul->spi != NULL;
+		v = !!emul->spi;
 		mutex_unlock(&emul->ctl_lock);
 	} else {
 		raw_spin_lock_irqsave(&emul->lock, flags);

@@ -256,10 +256,20 @@ wait_streaming() {
 	wait_for "$1" _streamed
 }
 
-# wait_counter SECONDS DEVDIR NAME MIN_DELTA: until a driver counter grew.
+# The sum of driver counters NAME[+NAME...].
+dev_counters() { # dev_counters DEVDIR NAMES
+	local k sum=0 v
+	for k in ${2//+/ }; do
+		v=$(dev_counter "$1" "$k")
+		sum=$((sum + ${v:-0}))
+	done
+	echo $sum
+}
+
+# wait_counter SECONDS DEVDIR NAMES MIN_DELTA: until driver counters grew.
 wait_counter() {
 	local t=$1 d=$2 k=$3 min=$4 v0
-	v0=$(dev_counter "$d" "$k")
-	_grown() { [ "$(dev_counter "$d" "$k")" -ge $((v0 + min)) ]; }
+	v0=$(dev_counters "$d" "$k")
+	_grown() { [ "$(dev_counters "$d" "$k")" -ge $((v0 + min)) ]; }
 	wait_for "$t" _grown
 }

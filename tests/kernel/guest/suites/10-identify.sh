@@ -83,10 +83,9 @@ for part in 1501 1500; do
 	else
 		ok "calibbias out of s16 refused"
 	fi
-	note "iio_attr -c adxc$part anglvel_z raw: $(iio_attr -c "adxc$part" anglvel_z raw 2>&1 | tr '\n' '|')"
-	check_eq "iio_attr reads anglvel_z raw" "${STATIC[gyro_z]}" "$(iio_attr -q -i -c "adxc$part" anglvel_z raw 2>&1)"
+	check_eq "iio_attr reads anglvel_z raw" "${STATIC[gyro_z]}" "$(iio_attr -c "adxc$part" anglvel_z raw 2>&1)"
 	check_eq "iio_attr reads sampling_frequency" "$(rd sampling_frequency)" \
-		"$(iio_attr -q -d "adxc$part" sampling_frequency 2>&1)"
+		"$(iio_attr -d "adxc$part" sampling_frequency 2>&1)"
 	check "iio_info shows the device" sh -c "iio_info 2>/dev/null | grep -q 'adxc$part'"
 done
 CTX=""

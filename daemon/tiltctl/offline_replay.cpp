@@ -1,0 +1,210 @@
+// SPDX-License-Identifier: MIT
+// tiltctl replay: a capture through tilt::pipeline (the code tiltd runs), with or
+// without a calibration, to CSV readings; --summary prints the last reading and,
+// when the capture's metadata knows the true angles, its error.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "offline_commands.hpp"
+#include "offline_support.hpp"
+#include "tilt/error.hpp"
+#include "tilt/mount.hpp"
+#include "tilt/pipeline.hpp"
+#include "tilt/replay_backend.hpp"
+#include "tilt/store.hpp"
+
+namespace tiltctl {
+
+namespace {
+
+struct replay_options {
+	std::string capture;
+	std::string calibration;
+	std::string output;
+	std::size_t average = 100;
+	std::string mode = "running";
+	std::size_t every = 0;
+	std::string mount;
+	bool summary = false;
+};
+
+// Owns the output stream; stdout is borrowed, a file is closed with its error
+// checked, because a full disk must not pass as success.
+class row_output {
+public:
+	explicit row_output(const std::string &path)
+		: path_(path), file_(path.empty() || path == "-" ? stdout : std::fopen(path.c_str(), "w"))
+	{
+		if (!file_)
+			throw tilt::error("cannot create " + path + ": " + std::strerror(errno));
+	}
+	~row_output()
+	{
+		if (file_ && file_ != stdout)
+			std::fclose(file_);
+	}
+	row_output(const row_output &) = delete;
+	row_output &operator=(const row_output &) = delete;
+
+	[[nodiscard]] std::FILE *get() const { return file_; }
+
+	void close()
+	{
+		const bool failed = std::fflush(file_) != 0 || std::ferror(file_) ||
+				    (file_ != stdout && std::fclose(file_) != 0);
+		if (file_ != stdout)
+			file_ = nullptr;
+		if (failed)
+			throw tilt::error("writing " + (path_.empty() ? std::string("stdout") : path_) +
+					  " failed: " + std::strerror(errno));
+	}
+
+private:
+	std::string path_;
+	std::FILE *file_;
+};
+
+void write_row(std::FILE *out, const tilt::reading &r)
+{
+	std::fprintf(out, "%.9f,%.5f,%.5f,%.4f,%.3f,%d\n",
+		     static_cast<double>(r.time.count()) * 1e-9, r.pitch.value(), r.roll.value(),
+		     r.accuracy.value(), r.temperature.value(), r.stationary ? 1 : 0);
+}
+
+std::optional<double> metadata_number(const tilt::capture_metadata &meta, const char *key)
+{
+	const std::string v = metadata_value(meta, key);
+	if (v.empty())
+		return std::nullopt;
+	try {
+		const auto list = parse_number_list(v, key);
+		if (list.size() == 1)
+			return list.front();
+	} catch (const usage_error &) {
+	}
+	return std::nullopt;
+}
+
+void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
+		   const tilt::pipeline &p, context &ctx)
+{
+	const auto &meta = src.metadata();
+	const auto true_pitch = metadata_number(meta, "pitch_deg");
+	const auto true_roll = metadata_number(meta, "roll_deg");
+	const auto &cal = p.current_calibration();
+	if (ctx.json) {
+		nlohmann::json doc{{"capture", src.info().description},
+				   {"calibration", tilt::steps_to_string(cal.steps)},
+				   {"samples", p.samples()},
+				   {"averaged", r.averaged},
+				   {"pitch_deg", r.pitch.value()},
+				   {"roll_deg", r.roll.value()},
+				   {"accuracy_deg", r.accuracy.value()},
+				   {"temperature_c", r.temperature.value()},
+				   {"stationary", r.stationary}};
+		if (true_pitch)
+			doc["pitch_error_deg"] = r.pitch.value() - *true_pitch;
+		if (true_roll)
+			doc["roll_error_deg"] = r.roll.value() - *true_roll;
+		print_offline_json(doc);
+		return;
+	}
+	std::printf("%s, %s: pitch %+.3f°, roll %+.3f° ±%.3f° (mean of %zu samples, %.1f °C%s)\n",
+		    src.info().description.c_str(), tilt::steps_to_string(cal.steps).c_str(),
+		    r.pitch.value(), r.roll.value(), r.accuracy.value(), r.averaged,
+		    r.temperature.value(), r.stationary ? "" : ", moving");
+	if (true_pitch && true_roll)
+		std::printf("  true pitch %+.3f°, roll %+.3f°: error %+.3f°, %+.3f°\n", *true_pitch,
+			    *true_roll, r.pitch.value() - *true_pitch, r.roll.value() - *true_roll);
+}
+
+void run_replay(const replay_options &o, context &ctx)
+{
+	tilt::pipeline_config cfg;
+	if (o.average < 1)
+		throw usage_error("--average must be at least 1 sample");
+	cfg.average_n = o.average;
+	if (o.mode == "running")
+		cfg.mode = tilt::averaging_mode::running;
+	else if (o.mode == "block")
+		cfg.mode = tilt::averaging_mode::block;
+	else
+		throw usage_error("--mode must be running or block, not '" + o.mode + "'");
+	if (!o.mount.empty()) {
+		try {
+			cfg.mount = tilt::parse_mount_matrix(o.mount);
+		} catch (const tilt::error &e) {
+			throw usage_error(std::string("--mount: ") + e.what());
+		}
+	}
+	const std::size_t every = o.every ? o.every
+					  : (cfg.mode == tilt::averaging_mode::running ? o.average : 1);
+
+	tilt::replay_backend src(o.capture);
+	tilt::calibration cal;
+	if (!o.calibration.empty()) {
+		// The capture says which part it is; a calibration of another part is refused.
+		tilt::part_identity who;
+		if (!src.info().model.empty())
+			who.model = src.info().model;
+		if (!src.info().serial.empty())
+			who.serial = src.info().serial;
+		cal = tilt::load_calibration(o.calibration, who);
+		if (cal.accel_axes != src.info().accel_axes)
+			throw tilt::store_error(o.calibration + ": calibration of a " +
+						std::to_string(cal.accel_axes) + "-axis part, capture of a " +
+						std::to_string(src.info().accel_axes) + "-axis one");
+	}
+	tilt::pipeline p(cfg, cal);
+
+	const bool rows = !o.summary && !ctx.json ? true : !o.output.empty();
+	std::unique_ptr<row_output> out;
+	if (rows) {
+		out = std::make_unique<row_output>(o.output);
+		std::fputs("time_s,pitch_deg,roll_deg,accuracy_deg,temp_c,stationary\n", out->get());
+	}
+	std::size_t ready = 0;
+	const tilt::sample_sink sink = [&](const tilt::sample &s) {
+		if (p.push(s) && out && ready++ % every == 0)
+			write_row(out->get(), p.current_reading());
+	};
+	while (src.read(sink, 4096) == tilt::read_status::ok) {
+	}
+	if (p.samples() == 0)
+		throw tilt::csv_error(o.capture + ": the capture holds no samples");
+	if (out)
+		out->close();
+	if (o.summary || ctx.json)
+		print_summary(p.current_reading(), src, p, ctx);
+}
+
+} // namespace
+
+void add_replay_command(CLI::App &app, context &ctx)
+{
+	auto o = std::make_shared<replay_options>();
+	auto *cmd = app.add_subcommand("replay",
+				       "Run a capture through the pipeline (calibration, averaging, "
+				       "inclination, accuracy) and write the readings as CSV");
+	cmd->add_option("capture", o->capture, "Capture CSV file")->required()->check(CLI::ExistingFile);
+	cmd->add_option("-c,--calibration", o->calibration,
+			"Calibration file (tiltctl calibrate); none: uncalibrated");
+	cmd->add_option("-o,--output", o->output, "CSV file of readings (default stdout)");
+	cmd->add_option("--average", o->average, "Samples averaged per reading")->capture_default_str();
+	cmd->add_option("--mode", o->mode, "running (every sample) or block (every --average)")
+		->capture_default_str();
+	cmd->add_option("--every", o->every,
+			"Write every Nth reading (default: one per --average samples)");
+	cmd->add_option("--mount", o->mount, "Mount matrix \"a,b,c; d,e,f; g,h,i\" (sensor → vehicle)");
+	cmd->add_flag("--summary", o->summary,
+		      "Print the last reading (and its error when the capture knows the true "
+		      "angles) instead of the rows; with -o the rows still go to the file");
+	cmd->callback([o, &ctx] { run_replay(*o, ctx); });
+}
+
+} // namespace tiltctl

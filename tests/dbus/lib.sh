@@ -1,0 +1,247 @@
+# SPDX-License-Identifier: MIT
+# Helpers of tests/dbus/run.sh: counting results, the private bus, tiltd's
+# lifecycle and one-line property reads. Sourced, not run.
+
+passed=0
+failed=0
+skipped=0
+TILTD_PID=
+BUS_PID=
+tiltd_runs=0
+
+pass() { passed=$((passed + 1)); echo "  ok    $1"; }
+fail() { failed=$((failed + 1)); echo "  FAIL  $1"; }
+skip() { skipped=$((skipped + 1)); echo "  skip  $1"; }
+
+# check DESCRIPTION COMMAND...: passes when the command succeeds.
+check() {
+	local what=$1
+	shift
+	local out
+	if out=$("$@" 2>&1); then
+		pass "$what"
+	else
+		fail "$what"
+		[ -n "$out" ] && sed 's/^/        /' <<<"$out" | head -n 15
+	fi
+}
+
+# check_rc DESCRIPTION EXPECTED_RC COMMAND...
+check_rc() {
+	local what=$1 want=$2
+	shift 2
+	local out rc
+	out=$("$@" </dev/null 2>&1)
+	rc=$?
+	if [ "$rc" -eq "$want" ]; then
+		pass "$what"
+	else
+		fail "$what (exit $rc, expected $want)"
+		[ -n "$out" ] && sed 's/^/        /' <<<"$out" | head -n 15
+	fi
+}
+
+summary() {
+	echo "$passed passed, $failed failed${skipped:+, $skipped skipped}"
+	[ "$failed" -eq 0 ]
+	exit $?
+}
+
+as_nobody() { setpriv --reuid=nobody --regid=nogroup --clear-groups -- "$@"; }
+
+# A bus configured like Debian's system bus (/usr/share/dbus-1/system.conf):
+# nothing may be owned or called unless a policy file allows it. Then the
+# project's policy, exactly as installed.
+start_bus() {
+	ADDR="unix:path=$work/bus"
+	cat >"$work/bus.conf" <<CONF
+<!DOCTYPE busconfig PUBLIC "-//freedesktop//DTD D-Bus Bus Configuration 1.0//EN"
+ "http://www.freedesktop.org/standards/dbus/1.0/busconfig.dtd">
+<busconfig>
+  <type>system</type>
+  <listen>$ADDR</listen>
+  <auth>EXTERNAL</auth>
+  <policy context="default">
+    <allow user="*"/>
+    <deny own="*"/>
+    <deny send_type="method_call"/>
+    <allow send_type="signal"/>
+    <allow send_requested_reply="true" send_type="method_return"/>
+    <allow send_requested_reply="true" send_type="error"/>
+    <allow receive_type="method_call"/>
+    <allow receive_type="method_return"/>
+    <allow receive_type="error"/>
+    <allow receive_type="signal"/>
+    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus"/>
+    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus.Introspectable"/>
+    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus.Properties"/>
+  </policy>
+  <include>$src/systemd/org.tiltd.Tilt1.conf</include>
+</busconfig>
+CONF
+	dbus-daemon --config-file="$work/bus.conf" --nofork --nopidfile >"$work/dbus.log" 2>&1 &
+	BUS_PID=$!
+	local i
+	for i in $(seq 50); do
+		[ -S "$work/bus" ] && return 0
+		sleep 0.1
+	done
+	cat "$work/dbus.log" >&2
+	return 1
+}
+
+stop_bus() {
+	[ -n "$BUS_PID" ] || return 0
+	kill "$BUS_PID" 2>/dev/null
+	wait "$BUS_PID" 2>/dev/null
+	BUS_PID=
+}
+
+ping_tiltd() {
+	gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 --object-path /org/tiltd/Tilt1 \
+		--method org.freedesktop.DBus.Peer.Ping >/dev/null 2>&1
+}
+
+# start_tiltd SCENARIO [TILTD_OPTION...]: tiltd on the dummy backend; the state
+# directory is the same for every run, so a restart finds the stored calibration.
+start_tiltd() {
+	STATE=$work/state
+	tiltd_runs=$((tiltd_runs + 1))
+	local log=$work/tiltd.$tiltd_runs.log
+	"$tiltd_bin" --config=/dev/null --bus-address="$ADDR" --backend=dummy \
+		--dummy-scenario="$1" --state-dir="$STATE" --log=stderr "${@:2}" >"$log" 2>&1 &
+	TILTD_PID=$!
+	local i
+	for i in $(seq 150); do
+		if ! kill -0 "$TILTD_PID" 2>/dev/null; then
+			sed 's/^/        tiltd: /' "$log"
+			TILTD_PID=
+			return 1
+		fi
+		ping_tiltd && return 0
+		sleep 0.1
+	done
+	sed 's/^/        tiltd: /' "$log"
+	return 1
+}
+
+stop_tiltd() {
+	[ -n "$TILTD_PID" ] || return 0
+	kill -TERM "$TILTD_PID" 2>/dev/null
+	wait "$TILTD_PID" 2>/dev/null
+	TILTD_PID=
+	# The name is gone once the bus noticed the disconnect.
+	local i
+	for i in $(seq 50); do
+		ping_tiltd || return 0
+		sleep 0.1
+	done
+}
+
+# Property values: through busctl, gdbus (GVariant text) and tiltctl.
+prop_busctl() {
+	busctl --address="$ADDR" get-property org.tiltd.Tilt1 /org/tiltd/Tilt1 org.tiltd.Tilt1 "$1" |
+		cut -d' ' -f2-
+}
+prop_gdbus() {
+	gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 --object-path /org/tiltd/Tilt1 \
+		--method org.freedesktop.DBus.Properties.Get org.tiltd.Tilt1 "$1" |
+		sed -E 's/^\(<(.*)>,\)$/\1/'
+}
+prop_value() { "$TILTCTL" get "$1" --bus-address="$ADDR"; }
+
+# near VALUE TARGET TOLERANCE
+near() {
+	python3 -c 'import sys, math
+v, t, tol = map(float, sys.argv[1:])
+assert math.isfinite(v) and math.isfinite(tol) and tol > 0, (v, tol)
+assert abs(v - t) <= tol, f"{v} is not within ±{tol} of {t}"' "$@"
+}
+
+snapshot_has_keys() {
+	gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 --object-path /org/tiltd/Tilt1 \
+		--method org.tiltd.Tilt1.GetSnapshot >"$work/snapshot.txt" || return 1
+	local k
+	for k in Pitch Roll Accuracy Temperature YawRate Stationary CalibrationState \
+		SampleRate Averaging SensorState Timestamp Sensor; do
+		grep -q "'$k':" "$work/snapshot.txt" || { echo "no $k in $(cat "$work/snapshot.txt")"; return 1; }
+	done
+}
+
+# signal_rate_within RATE SECONDS: PropertiesChanged counted with gdbus monitor.
+signal_rate_within() {
+	local rate=$1 secs=$2
+	timeout "$secs" gdbus monitor --address "$ADDR" --dest org.tiltd.Tilt1 \
+		--object-path /org/tiltd/Tilt1 >"$work/monitor.txt" 2>&1
+	local n
+	n=$(grep -c 'org.freedesktop.DBus.Properties.PropertiesChanged' "$work/monitor.txt")
+	echo "$n PropertiesChanged in $secs s (bound $rate/s)"
+	# One more than rate·time: the window may start just after an emission.
+	[ "$n" -ge 1 ] && [ "$n" -le $((rate * secs + 1)) ]
+}
+
+# gdbus_error_is ERROR_NAME METHOD [ARG...]: the call fails with that D-Bus error.
+gdbus_error_is() {
+	local want=$1 method=$2
+	shift 2
+	local out
+	if out=$(gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 --object-path /org/tiltd/Tilt1 \
+		--method "$method" "$@" 2>&1); then
+		echo "succeeded: $out"
+		return 1
+	fi
+	grep -q "GDBus.Error:$want:" <<<"$out" || { echo "$out"; return 1; }
+}
+gdbus_error_is_as_nobody() {
+	local want=$1 method=$2
+	shift 2
+	local out
+	if out=$(as_nobody gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 \
+		--object-path /org/tiltd/Tilt1 --method "$method" "$@" 2>&1); then
+		echo "succeeded: $out"
+		return 1
+	fi
+	grep -q "GDBus.Error:$want:" <<<"$out" || { echo "$out"; return 1; }
+}
+
+check_sysusers() {
+	local root=$work/sysusers-root
+	mkdir -p "$root/etc"
+	systemd-sysusers --root="$root" "$src/systemd/tiltd.sysusers" || return 1
+	grep -q '^tiltd:[^:]*:[0-9]*:[0-9]*:.*:/usr/sbin/nologin$' "$root/etc/passwd" &&
+		grep -q '^tiltd:' "$root/etc/group" && grep -q '^tilt:' "$root/etc/group"
+}
+
+# The helper on a fake IIO sysfs directory: the attributes tiltd writes become
+# group-writable, the rest (calibration bias, channel types, name) stays root's.
+check_udev_helper() {
+	local d=$work/sysfs/iio:device0 f
+	mkdir -p "$d/buffer" "$d/scan_elements" "$d/trigger"
+	for f in buffer/enable buffer/length scan_elements/in_accel_x_en scan_elements/in_accel_x_type \
+		trigger/current_trigger sampling_frequency in_accel_x_calibbias name; do
+		: >"$d/$f"
+		chmod 0644 "$d/$f"
+	done
+	TILTD_GROUP=nogroup "$src/udev/tiltd-sysfs-access" "$d" || return 1
+	for f in buffer/enable buffer/length scan_elements/in_accel_x_en trigger/current_trigger \
+		sampling_frequency; do
+		[ "$(stat -c '%G %a' "$d/$f")" = "nogroup 664" ] || { echo "$f: $(stat -c '%G %a' "$d/$f")"; return 1; }
+	done
+	for f in scan_elements/in_accel_x_type in_accel_x_calibbias name; do
+		[ "$(stat -c '%G %a' "$d/$f")" = "root 644" ] || { echo "$f: $(stat -c '%G %a' "$d/$f")"; return 1; }
+	done
+}
+
+check_install() {
+	local dest=$work/destdir f
+	DESTDIR=$dest cmake --install "$build" --prefix /usr >"$work/install.log" 2>&1 ||
+		{ cat "$work/install.log"; return 1; }
+	for f in usr/sbin/tiltd usr/bin/tiltctl usr/lib/systemd/system/tiltd.service \
+		usr/lib/sysusers.d/tiltd.conf usr/share/dbus-1/system.d/org.tiltd.Tilt1.conf \
+		usr/share/dbus-1/system-services/org.tiltd.Tilt1.service \
+		usr/share/dbus-1/interfaces/org.tiltd.Tilt1.xml usr/lib/udev/rules.d/60-tiltd.rules \
+		usr/lib/udev/tiltd-sysfs-access usr/lib/udev/tiltd-gpiochip-label etc/tiltd/tiltd.conf; do
+		[ -f "$dest/$f" ] || { echo "missing /$f"; return 1; }
+	done
+	[ -x "$dest/usr/lib/udev/tiltd-sysfs-access" ] || { echo "helper not executable"; return 1; }
+}

@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# D-Bus integration tests (make test-dbus): tiltd from the build directory on the
+# simulated sensor, on a private dbus-daemon whose policy mimics the system bus
+# (deny by default) plus the project's own policy file, checked with real clients
+# (gdbus, busctl) and tiltctl. Also the static checks of the system integration
+# files: sandbox score, bus policy, sysusers, udev helper.
+# usage: tests/dbus/run.sh BUILD_DIR        (as root: it drops to nobody for
+#        the policy tests)
+set -uo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+src=$(cd "$here/../.." && pwd)
+build=$(cd "${1:-$src/build}" && pwd) || { echo "run.sh: no build directory ${1:-}" >&2; exit 2; }
+tiltd_bin=$build/bin/tiltd
+tiltctl_bin=$build/bin/tiltctl
+for b in "$tiltd_bin" "$tiltctl_bin"; do
+	[ -x "$b" ] || { echo "run.sh: $b not built (make userspace)" >&2; exit 2; }
+done
+for tool in dbus-daemon gdbus busctl python3 setpriv; do
+	command -v "$tool" >/dev/null || { echo "run.sh: $tool missing (make deps)" >&2; exit 2; }
+done
+
+# shellcheck source=tests/dbus/lib.sh
+. "$here/lib.sh"
+
+work=$(mktemp -d /tmp/tilt-dbus.XXXXXX)
+# The unprivileged client must reach the socket and run tiltctl: a 0755 tree.
+chmod 0755 "$work"
+install -m 0755 "$tiltctl_bin" "$work/tiltctl"
+TILTCTL=$work/tiltctl
+trap 'stop_tiltd; stop_bus; [ "$failed" -eq 0 ] && rm -rf "$work" || echo "logs kept in $work"' EXIT
+
+echo "== static checks"
+check "sandbox exposure <= 1.5 (scripts/check-security.sh)" bash "$src/scripts/check-security.sh"
+check "every allow rule of the bus policy names send_destination" \
+	python3 "$here/check_policy.py" "$src/systemd/org.tiltd.Tilt1.conf"
+check "sysusers file creates user tiltd and group tilt" check_sysusers
+check "udev helper hands only tiltd's sysfs attributes to the group" check_udev_helper
+check "make install layout: DESTDIR=... cmake --install puts every file in its place" check_install
+
+echo "== private system-like bus"
+start_bus || { echo "run.sh: cannot start dbus-daemon" >&2; exit 1; }
+
+echo "== readings: dummy part held at pitch 5°, roll -3°"
+start_tiltd pitch=5,roll=-3 || { fail "tiltd starts on the dummy backend"; summary; }
+pass "tiltd starts on the dummy backend and owns org.tiltd.Tilt1"
+sleep 1 # let the mean fill with stationary samples
+check "Pitch ≈ 5° within Accuracy (busctl)" near "$(prop_busctl Pitch)" 5 "$(prop_busctl Accuracy)"
+check "Roll ≈ -3° within Accuracy (gdbus)" near "$(prop_gdbus Roll)" -3 "$(prop_gdbus Accuracy)"
+check "SensorState is running" test "$(prop_gdbus SensorState)" = "'running'"
+check "Sensor names the simulated adxc1501" grep -q adxc1501 <<<"$(prop_gdbus Sensor)"
+check "CalibrationState is uncalibrated" test "$(prop_gdbus CalibrationState)" = "'uncalibrated'"
+check "GetSnapshot has the 12 documented keys" snapshot_has_keys
+
+echo "== tiltctl online"
+check "tiltctl status: exit 0 and a pitch line" \
+	bash -c "'$TILTCTL' status --bus-address='$ADDR' | grep -q '^Pitch: *+4\.\|^Pitch: *+5\.'"
+check "tiltctl get Pitch prints a number near 5" \
+	bash -c "v=\$('$TILTCTL' get Pitch --bus-address='$ADDR') && python3 -c 'import sys; assert abs(float(sys.argv[1])-5) < 1' \"\$v\""
+check "tiltctl --json get: valid JSON with every property" \
+	bash -c "'$TILTCTL' --json get --bus-address='$ADDR' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert {\"Pitch\",\"Roll\",\"Accuracy\",\"Captures\",\"Pending\"} <= d.keys(), d'"
+check "tiltctl --json status: SensorState running" \
+	bash -c "'$TILTCTL' --json status --bus-address='$ADDR' | python3 -c 'import json,sys; assert json.load(sys.stdin)[\"SensorState\"]==\"running\"'"
+check "tiltctl watch --count 3: three change lines" \
+	bash -c "test \$('$TILTCTL' watch --count 3 --timeout 10 --bus-address='$ADDR' | wc -l) -eq 3"
+check "tiltctl --json watch: each line a PropertiesChanged object" \
+	bash -c "'$TILTCTL' --json watch -n 2 -t 10 --bus-address='$ADDR' | python3 -c 'import json,sys; ls=[json.loads(l) for l in sys.stdin]; assert len(ls)==2 and all(l[\"interface\"]==\"org.tiltd.Tilt1\" and l[\"changed\"] for l in ls), ls'"
+check_rc "tiltctl get NoSuchProperty: exit 2 (usage)" 2 "$TILTCTL" get NoSuchProperty --bus-address="$ADDR"
+check_rc "tiltctl cal flip q: exit 2 (usage)" 2 "$TILTCTL" cal flip q --bus-address="$ADDR"
+check_rc "tiltctl cal zero with no one to press Enter: exit 1, nothing captured" 1 \
+	"$TILTCTL" cal zero --bus-address="$ADDR"
+
+echo "== PropertiesChanged rate within --publish-rate"
+stop_tiltd
+start_tiltd pitch=5,roll=-3 --publish-rate=4 --deadband=0 || fail "tiltd restarts with --publish-rate=4"
+check "at most 4/s over 5 s (gdbus monitor), and some" signal_rate_within 4 5
+
+echo "== errors for bad arguments"
+check "Capture 'sideways' → org.tiltd.Error.InvalidArgument" \
+	gdbus_error_is org.tiltd.Error.InvalidArgument org.tiltd.Tilt1.Calibration.Capture sideways 100
+check "Capture samples 0 → org.tiltd.Error.InvalidArgument" \
+	gdbus_error_is org.tiltd.Error.InvalidArgument org.tiltd.Tilt1.Calibration.Capture level 0
+check "Compute 'bogus' → org.tiltd.Error.InvalidArgument" \
+	gdbus_error_is org.tiltd.Error.InvalidArgument org.tiltd.Tilt1.Calibration.Compute bogus
+check "Commit with nothing pending → org.tiltd.Error.NothingPending" \
+	gdbus_error_is org.tiltd.Error.NothingPending org.tiltd.Tilt1.Calibration.Commit
+check_rc "tiltctl cal capture sideways: exit 2, names the error" 2 \
+	"$TILTCTL" cal capture sideways --bus-address="$ADDR"
+check "tiltctl's message names the D-Bus error" \
+	bash -c "'$TILTCTL' cal capture level --samples 0 --bus-address='$ADDR' 2>&1 | grep -q 'org.tiltd.Error.InvalidArgument: samples'"
+check_rc "tiltctl cal commit with nothing pending: exit 1" 1 \
+	"$TILTCTL" cal commit --bus-address="$ADDR"
+
+echo "== policy: an unprivileged caller (nobody)"
+check "nobody may read Pitch" as_nobody gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 \
+	--object-path /org/tiltd/Tilt1 --method org.freedesktop.DBus.Properties.Get org.tiltd.Tilt1 Pitch
+check "nobody may call GetSnapshot" as_nobody gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 \
+	--object-path /org/tiltd/Tilt1 --method org.tiltd.Tilt1.GetSnapshot
+check "nobody is refused Calibration.Reset: AccessDenied" \
+	gdbus_error_is_as_nobody org.freedesktop.DBus.Error.AccessDenied org.tiltd.Tilt1.Calibration.Reset false
+check "nobody is refused Calibration.Capture: AccessDenied" \
+	gdbus_error_is_as_nobody org.freedesktop.DBus.Error.AccessDenied org.tiltd.Tilt1.Calibration.Capture level 100
+check_rc "tiltctl cal reset as nobody: exit 4 (denied)" 4 as_nobody "$TILTCTL" cal reset --bus-address="$ADDR"
+check_rc "tiltctl status as nobody: exit 0" 0 as_nobody "$TILTCTL" status --bus-address="$ADDR"
+
+echo "== calibration end to end: zero offset, level part"
+stop_tiltd
+start_tiltd pitch=0,roll=0 || fail "tiltd starts level"
+sleep 1
+acc0=$(prop_value Accuracy)
+check_rc "tiltctl cal zero --yes: exit 0" 0 "$TILTCTL" cal zero --yes --samples 500 --bus-address="$ADDR"
+check "CalibrationState is zero" test "$(prop_value CalibrationState)" = zero
+check "the calibration is stored (calibration.json in the state dir)" test -s "$STATE/calibration.json"
+sleep 1
+acc1=$(prop_value Accuracy)
+check "Accuracy improved ($acc0° → $acc1°)" python3 -c "import sys; a,b=map(float,sys.argv[1:]); assert b < a, (a,b)" "$acc0" "$acc1"
+check "level part reads |Pitch|,|Roll| within Accuracy" \
+	bash -c "python3 -c 'import sys; p,r,a=map(float,sys.argv[1:]); assert abs(p)<=a and abs(r)<=a' $(prop_value Pitch) $(prop_value Roll) $acc1"
+check_rc "tiltctl export FILE: exit 0" 0 "$TILTCTL" export "$work/cal.json" --bus-address="$ADDR"
+check "the export is a store file with steps zero" \
+	python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['steps']=='zero', d" "$work/cal.json"
+
+echo "== the calibration survives a restart of tiltd"
+stop_tiltd
+start_tiltd pitch=5,roll=-3 || fail "tiltd restarts with the same state dir"
+sleep 1
+check "CalibrationState is still zero after the restart" test "$(prop_value CalibrationState)" = zero
+check "Pitch ≈ 5° within the calibrated Accuracy" near "$(prop_value Pitch)" 5 "$(prop_value Accuracy)"
+check_rc "tiltctl cal reset --factory --yes: exit 0" 0 "$TILTCTL" cal reset --factory --yes --bus-address="$ADDR"
+check "after a factory reset: uncalibrated, store file gone" \
+	bash -c "test \"\$('$TILTCTL' get CalibrationState --bus-address='$ADDR')\" = uncalibrated && ! test -e '$STATE/calibration.json'"
+check_rc "tiltctl import FILE --yes: exit 0" 0 "$TILTCTL" import "$work/cal.json" --yes --bus-address="$ADDR"
+check "after the import: zero again" test "$(prop_value CalibrationState)" = zero
+printf 'not a calibration' >"$work/bad.json"
+check_rc "tiltctl import of a corrupt file: exit 1 (InvalidCalibration)" 1 \
+	"$TILTCTL" import "$work/bad.json" --yes --bus-address="$ADDR"
+
+echo "== flip calibration"
+# tiltd's dummy holds one orientation per run (pitch/roll/gravity) and the
+# captures live in tiltd's memory, so a flip (±x, ±y) cannot be captured yet: it
+# needs a dummy scenario that turns the part on a schedule, or on request.
+skip "tiltctl cal flip on the dummy: no scenario item turns the simulated part during a run"
+
+echo "== tiltd not running"
+stop_tiltd
+check_rc "tiltctl status without tiltd: exit 3 (unavailable)" 3 "$TILTCTL" status --bus-address="$ADDR"
+check "…and the message names ServiceUnknown" \
+	bash -c "'$TILTCTL' status --bus-address='$ADDR' 2>&1 | grep -q 'org.freedesktop.DBus.Error.ServiceUnknown'"
+check_rc "tiltctl status without a bus: exit 3" 3 "$TILTCTL" status --bus-address="unix:path=$work/no-such-bus"
+
+summary

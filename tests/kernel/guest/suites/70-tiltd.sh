@@ -1,0 +1,316 @@
+#!/bin/bash
+# SPDX-License-Identifier: MIT
+# tiltd end to end on the driver: the emulator's static tilt, read by the
+# driver, through libiio (local: and iiod's ip:), tiltd's pipeline and D-Bus, as
+# tiltctl shows it; the slope alarm on the emulator's GPIO line; the sensor
+# going away (unbind, detach) and coming back. tiltd and the clients share a
+# private dbus-daemon. The binaries come from ${TILT_BUILD:-<checkout>/build}.
+# shellcheck source=../lib.sh
+. "$(dirname "$0")/../lib.sh"
+# shellcheck disable=SC2034 # CTX is lib.sh's check context
+
+BUILD=${TILT_BUILD:-$TILT_ROOT/build}
+TILTD=$BUILD/bin/tiltd
+TILTCTL=$BUILD/bin/tiltctl
+WORK=/run/tilt-e2e
+BUS=unix:path=/run/tilt-e2e.sock
+RATE=250
+DBUS_PID="" TILTD_PID="" IIOD_PID=""
+
+# A suite that cannot run is a failure, never a silent skip: make test builds
+# userspace before the kernel tests, so missing binaries mean a broken build.
+missing=""
+for b in "$TILTD" "$TILTCTL"; do
+	[ -x "$b" ] || missing="$missing $b"
+done
+for t in dbus-daemon iiod; do
+	command -v "$t" >/dev/null || missing="$missing $t"
+done
+if [ -n "$missing" ]; then
+	not_ok "tiltd end to end" "missing:$missing (run 'make userspace', or set TILT_BUILD)"
+	exit 0
+fi
+ok "tiltd and tiltctl present in $BUILD"
+
+stop_pid() { # stop_pid PID: TERM, then KILL after 10 s; returns its exit status
+	local pid=$1 i
+	[ -n "$pid" ] || return 0
+	kill -TERM "$pid" 2>/dev/null || return 0
+	for ((i = 0; i < 100; i++)); do
+		kill -0 "$pid" 2>/dev/null || break
+		nap 0.1
+	done
+	kill -0 "$pid" 2>/dev/null && kill -KILL "$pid" 2>/dev/null
+	wait "$pid" 2>/dev/null
+}
+
+cleanup() {
+	stop_pid "$TILTD_PID"
+	stop_pid "$IIOD_PID"
+	stop_pid "$DBUS_PID"
+	TILTD_PID="" IIOD_PID="" DBUS_PID=""
+}
+trap cleanup EXIT
+
+# Deadline in wall seconds: every poll below runs a program, which costs a
+# sizeable and varying time under software emulation.
+poll() { # poll SECONDS CMD...
+	local end=$((SECONDS + $1))
+	shift
+	while ((SECONDS < end)); do
+		"$@" >/dev/null 2>&1 && return 0
+		nap 0.2
+	done
+	"$@" >/dev/null 2>&1
+}
+
+tctl() { timeout -k 2 20 "$TILTCTL" "$@" --bus-address="$BUS"; }
+prop() { tctl get "$1" 2>/dev/null; }
+
+# Several properties at once into P[name] ("n/a" for NaN).
+declare -A P
+props() { # props NAME NAME...
+	local k v out
+	P=()
+	out=$(tctl get "$@" 2>&1) || return 1
+	while IFS='=' read -r k v; do
+		[ -n "$k" ] && P[$k]=$v
+	done <<<"$out"
+}
+
+has() { [[ $1 == *"$2"* ]]; }
+is_number() { [[ $1 =~ ^[-+]?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?$ ]]; }
+near() { # near EXPECTED ACTUAL TOL
+	is_number "$2" && awk -v e="$1" -v a="$2" -v t="$3" \
+		'BEGIN { d = e - a; if (d < 0) d = -d; exit !(d <= t) }'
+}
+abs_diff() { awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; if (d < 0) d = -d; printf "%.4f", d }'; }
+
+state_is() { [ "$(prop SensorState)" = "$1" ]; }
+pitch_near() { near "$1" "$(prop Pitch)" "$2"; }
+roll_near() { near "$1" "$(prop Roll)" "$2"; }
+alarm_is() { [ "$(emul_get alarm)" = "$1" ]; }
+
+# The emulator at rest at PITCH, ROLL (degrees): the specific force in the
+# sensor frame (the emulator's mount matrix is the identity) is
+# (sin θ, cos θ sin φ, cos θ cos φ) g at 16384 LSB/g.
+emul_attitude() { # emul_attitude PITCH ROLL
+	local x y z
+	read -r x y z < <(awk -v p="$1" -v r="$2" 'BEGIN { k = atan2(0, -1) / 180;
+		printf "%.0f %.0f %.0f\n", 16384 * sin(p * k), 16384 * cos(p * k) * sin(r * k),
+			16384 * cos(p * k) * cos(r * k) }')
+	emul_set waveform static
+	emul_set accel_x "$x"
+	emul_set accel_y "$y"
+	emul_set accel_z "$z"
+}
+
+start_tiltd() { # start_tiltd LOGNAME ARGS...: tiltd in the background on the private bus
+	local log=$WORK/$1.log
+	shift
+	"$TILTD" --config=/dev/null --bus-address="$BUS" --log=stderr --backend=iio \
+		--state-dir="$WORK/state" --sample-rate="$RATE" "$@" >"$log" 2>&1 &
+	TILTD_PID=$!
+	TILTD_LOG=$log
+}
+
+# tiltd's log tail as a failure reason.
+tiltd_log() { tail -n 3 "$TILTD_LOG" 2>/dev/null | tr '\n' ' ' | cut -c1-300; }
+
+stop_tiltd() { # stop_tiltd: SIGTERM ends tiltd cleanly (status 0)
+	local rc
+	if ! kill -0 "$TILTD_PID" 2>/dev/null; then
+		wait "$TILTD_PID" 2>/dev/null
+		not_ok "tiltd still running at the end" "exited with $? early: $(tiltd_log)"
+		TILTD_PID=""
+		return
+	fi
+	stop_pid "$TILTD_PID"
+	rc=$?
+	TILTD_PID=""
+	check_eq "tiltd exits 0 on SIGTERM" 0 "$rc"
+}
+
+# check_attitude PITCH ROLL: tiltd reports the emulator's attitude, as angles
+# within the accuracy it claims and, since the emulator's part is ideal (no
+# offset, no gain error, no noise), within rounding of the raw values too.
+check_attitude() {
+	local p=$1 r=$2 dp dr
+	if ! poll 30 pitch_near "$p" 1 || ! poll 10 roll_near "$r" 1; then
+		props Pitch Roll SensorState
+		not_ok "Pitch/Roll follow the emulator to ${p}°/${r}°" \
+			"got Pitch=${P[Pitch]:-} Roll=${P[Roll]:-} SensorState=${P[SensorState]:-}"
+		return 1
+	fi
+	# The window refills with the new value after the first sample near it.
+	nap $((2 * 100 / RATE + 1))
+	props Pitch Roll Accuracy SensorState Averaging
+	note "Pitch=${P[Pitch]} Roll=${P[Roll]} Accuracy=${P[Accuracy]} Averaging=${P[Averaging]}"
+	check_eq "SensorState running at ${p}°/${r}°" running "${P[SensorState]}"
+	if ! is_number "${P[Accuracy]}" || ! near 0 "${P[Accuracy]}" 20; then
+		not_ok "Accuracy is a number of degrees" "got '${P[Accuracy]}'"
+		return 1
+	fi
+	dp=$(abs_diff "$p" "${P[Pitch]}")
+	dr=$(abs_diff "$r" "${P[Roll]}")
+	check_le "Pitch ${P[Pitch]} within Accuracy ${P[Accuracy]} of ${p}°" \
+		"$(awk -v a="${P[Accuracy]}" 'BEGIN { print a + 0.1 }')" "$dp"
+	check_le "Roll ${P[Roll]} within Accuracy of ${r}°" \
+		"$(awk -v a="${P[Accuracy]}" 'BEGIN { print a + 0.1 }')" "$dr"
+	# Rounding the vector to whole LSB moves the angle by < 0.004°.
+	check_le "Pitch exact for an ideal part (|Δ| ≤ 0.05°)" 0.05 "$dp"
+	check_le "Roll exact for an ideal part (|Δ| ≤ 0.05°)" 0.05 "$dr"
+}
+
+# --- setup ---------------------------------------------------------------------
+
+mkdir -p "$WORK/state"
+check "driver loads" load_driver
+check "emulator loads" load_emul
+emul_defaults
+attach 1501 || { not_ok "probe" "no adxc1501 after attach"; exit 0; }
+dev=$(iio_dev adxc1501)
+spi=$(spi_dev_of "$dev")
+drv=/sys/bus/spi/drivers/adxc1500
+
+dbus-daemon --session --nofork --nopidfile --address="$BUS" >"$WORK/dbus.log" 2>&1 &
+DBUS_PID=$!
+if ! poll 10 test -S /run/tilt-e2e.sock; then
+	not_ok "private dbus-daemon" "no socket: $(tail -n 2 "$WORK/dbus.log" | tr '\n' ' ')"
+	exit 0
+fi
+ok "private dbus-daemon on $BUS"
+
+# --- local: with the slope alarm -------------------------------------------------
+
+CTX=local
+t0=$SECONDS
+start_tiltd local --uri=local: --device=tilt-emul \
+	--alarm-chip=adxc150x-emul --alarm-line=tilt-alarm \
+	--alarm-angle=5 --alarm-hysteresis=1
+if ! poll 60 state_is running; then
+	not_ok "tiltd runs on the emulated part" "SensorState '$(prop SensorState)': $(tiltd_log)"
+	exit 0
+fi
+ok "tiltd runs on the emulated part ($((SECONDS - t0)) s to running)"
+props Sensor CalibrationState SampleRate
+note "Sensor='${P[Sensor]}' CalibrationState=${P[CalibrationState]} SampleRate=${P[SampleRate]}"
+check "Sensor names the local context" has "${P[Sensor]}" local:
+check "Sensor names the label" has "${P[Sensor]}" tilt-emul
+check_near "SampleRate is the requested $RATE Hz" "$RATE" "${P[SampleRate]}" 0.5
+check_eq "CalibrationState of a fresh state dir" uncalibrated "${P[CalibrationState]}"
+
+check_attitude 0 0
+check_eq "alarm off at level" 0 "$(emul_get alarm)"
+
+out=$(tctl status 2>&1)
+rc=$?
+check_eq "tiltctl status exit code when running" 0 "$rc"
+check "tiltctl status shows State running" grep -qE '^State: +running$' <<<"$out"
+
+emul_attitude 10 -5
+check_attitude 10 -5
+out=$(tctl status 2>&1)
+check "tiltctl status shows Pitch +10.00° ± accuracy" \
+	grep -qE '^Pitch: +\+(9\.9[5-9]|10\.0[0-5])° ± [0-9.]+°$' <<<"$out"
+check "tiltctl status shows Roll -5.00°" grep -qE '^Roll: +-(4\.9[5-9]|5\.0[0-5])° ' <<<"$out"
+if poll 10 alarm_is 1; then ok "alarm on at 10° (beyond 5°)"; else not_ok "alarm on at 10° (beyond 5°)" "alarm $(emul_get alarm)"; fi
+
+lines=$(tctl watch --count 2 --timeout 20 2>&1)
+rc=$?
+check_eq "tiltctl watch sees 2 changes" 0 "$rc"
+note "watch: $(head -n 1 <<<"$lines" | cut -c1-200)"
+
+# Inside the hysteresis band the alarm holds; below angle − hysteresis it drops.
+emul_attitude 4.5 0
+check_attitude 4.5 0
+check_eq "alarm held at 4.5° (hysteresis 1°)" 1 "$(emul_get alarm)"
+emul_attitude 3 0
+if poll 10 alarm_is 0; then ok "alarm off at 3° (below 4°)"; else not_ok "alarm off at 3° (below 4°)" "alarm $(emul_get alarm)"; fi
+# Roll counts as much as pitch.
+emul_attitude 0 -7
+if poll 15 alarm_is 1; then ok "alarm on at roll -7°"; else not_ok "alarm on at roll -7°" "alarm $(emul_get alarm) Roll $(prop Roll)"; fi
+emul_attitude 0 0
+if poll 15 alarm_is 0; then ok "alarm off at level again"; else not_ok "alarm off at level again" "alarm $(emul_get alarm)"; fi
+
+# --- the sensor goes away and comes back ---------------------------------------
+
+# sensor_cycle HOW GONE_CMD BACK_CMD
+sensor_cycle() {
+	local how=$1 gone=$2 back=$3 t ts0 ts1
+	CTX="local/$how"
+	emul_attitude 10 0
+	poll 30 pitch_near 10 1
+	t=$SECONDS
+	eval "$gone"
+	if poll 20 state_is no-sensor; then
+		ok "SensorState no-sensor after $how ($((SECONDS - t)) s)"
+	else
+		not_ok "SensorState no-sensor after $how" "SensorState '$(prop SensorState)'"
+	fi
+	props Pitch Roll Accuracy
+	check_eq "Pitch not available without a sensor" n/a "${P[Pitch]}"
+	out=$(tctl status 2>&1)
+	check_eq "tiltctl status exit code without a sensor" 3 "$?"
+	note "alarm line without a sensor: $(emul_get alarm)"
+	check "tiltd survives the sensor loss" kill -0 "$TILTD_PID"
+
+	emul_attitude -8 3
+	t=$SECONDS
+	eval "$back"
+	if poll 30 state_is running; then
+		ok "SensorState running again ($((SECONDS - t)) s)"
+	else
+		not_ok "SensorState running again" "SensorState '$(prop SensorState)': $(tiltd_log)"
+		return
+	fi
+	# Readings again: the new part's attitude, and time moving on.
+	check_attitude -8 3
+	ts0=$(prop Timestamp)
+	nap 1
+	ts1=$(prop Timestamp)
+	check "Timestamp advances after $how" test "${ts1:-0}" -gt "${ts0:-0}"
+	if poll 15 alarm_is 1; then ok "alarm on at -8° after $how"; else not_ok "alarm on at -8° after $how" "alarm $(emul_get alarm)"; fi
+}
+sensor_cycle unbind "echo $spi >$drv/unbind" "echo $spi >$drv/bind"
+sensor_cycle detach "emul_set attach 0" "attach 1501"
+
+CTX=local
+stop_tiltd
+if poll 5 alarm_is 0; then ok "alarm released when tiltd exits"; else not_ok "alarm released when tiltd exits" "alarm $(emul_get alarm)"; fi
+
+# --- the same through iiod ---------------------------------------------------------
+
+CTX=iiod
+ip link set lo up 2>/dev/null || busybox ip link set lo up
+iiod >"$WORK/iiod.log" 2>&1 &
+IIOD_PID=$!
+emul_attitude 10 0
+t0=$SECONDS
+start_tiltd iiod --uri=ip:127.0.0.1 --device=adxc1501
+if poll 90 state_is running; then
+	ok "tiltd runs over iiod ($((SECONDS - t0)) s to running)"
+	props Sensor SampleRate
+	note "Sensor='${P[Sensor]}' SampleRate=${P[SampleRate]}"
+	check "Sensor names the ip: context" has "${P[Sensor]}" ip:127.0.0.1
+	check_attitude 10 0
+	emul_attitude -10 0
+	check_attitude -10 0
+	out=$(tctl status 2>&1)
+	check "tiltctl status shows Pitch -10.00° over iiod" \
+		grep -qE '^Pitch: +-(9\.9[5-9]|10\.0[0-5])° ± [0-9.]+°$' <<<"$out"
+else
+	not_ok "tiltd runs over iiod" "SensorState '$(prop SensorState)': $(tiltd_log) iiod: $(tail -n 2 "$WORK/iiod.log" | tr '\n' ' ')"
+fi
+stop_tiltd
+stop_pid "$IIOD_PID"
+IIOD_PID=""
+
+# --- teardown ------------------------------------------------------------------------
+
+CTX=""
+cleanup
+emul_defaults
+detach
+check "driver unloads after tiltd" rmmod adxc1500
+check "emulator unloads after tiltd" rmmod adxc150x_emul
