@@ -102,6 +102,13 @@ void run_calibrate(const calibrate_options &o, context &ctx)
 	}
 	if (!o.model.empty())
 		(void)axes_of_model(o.model);
+	for (const auto &pos : o.positions) {
+		try {
+			(void)tilt::parse_position(pos);
+		} catch (const tilt::calibration_error &e) {
+			throw usage_error(std::string("--position: ") + e.what());
+		}
+	}
 
 	std::vector<tilt::capture_result> caps;
 	part_of_captures part{o.model, o.serial};

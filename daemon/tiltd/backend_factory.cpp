@@ -9,9 +9,16 @@
 //   axes=2|3              ADXC1500 (2) or ADXC1501 (3, default)
 //   loss=S                the device is lost after S seconds (reconnects 100 ms later)
 //   duration=S            end of data after S seconds
+//   steps=P1/P2/...       positions (level, ±x, ±y, ±z, angle:DEG) to turn the part
+//                         through: it starts at P1, SIGUSR1 turns it to the next one
+//                         (a 400 ms turn with some shake, then still; cyclic)
+//   temps=C1/C2/...       die temperatures: it starts at C1, SIGUSR2 moves it to the
+//                         next one over 1.5 s (cyclic)
+// steps excludes pitch, roll, gravity and demo; temps excludes temp and ramp.
 #include <cstdlib>
 #include <sstream>
 
+#include "dummy_steering.hpp"
 #include "manager.hpp"
 #include "tilt/dummy_backend.hpp"
 #include "tilt/error.hpp"
@@ -37,11 +44,31 @@ std::chrono::nanoseconds seconds(const std::string &key, const std::string &v)
 		std::chrono::duration<double>(number(key, v)));
 }
 
-} // namespace
+// A/B/C, each parsed by `one`.
+template <class F>
+void each_step(const std::string &key, const std::string &value, F &&one)
+{
+	std::istringstream in(value);
+	std::string v;
+	std::size_t n = 0;
+	while (std::getline(in, v, '/')) {
+		if (v.empty())
+			throw tilt::backend_error("dummy scenario: " + key + "=" + value +
+						  " has an empty step");
+		one(v);
+		++n;
+	}
+	if (n == 0)
+		throw tilt::backend_error("dummy scenario: " + key + "= needs at least one step, e.g. " +
+					  key + (key == "steps" ? "=level/+x/-x" : "=25/85/-40"));
+}
 
-tilt::dummy_config parse_dummy_scenario(const std::string &spec, unsigned long seed, double rate)
+tilt::dummy_config parse_spec(const std::string &spec, unsigned long seed, double rate,
+			      dummy_steps &steps)
 {
 	tilt::dummy_config c;
+	bool fixed_orientation = false;
+	bool fixed_temperature = false;
 	c.seed = seed;
 	c.paced = true;
 	// 20 wakeups per second, like the IIO backend's batches: the daemon's cost
@@ -61,11 +88,30 @@ tilt::dummy_config parse_dummy_scenario(const std::string &spec, unsigned long s
 		const std::string value = eq == std::string::npos ? "" : item.substr(eq + 1);
 		if (key == "demo" && eq == std::string::npos) {
 			c.scenario = tilt::demo_scenario();
+			fixed_orientation = true;
 		} else if (key == "pitch") {
 			c.start.pitch = tilt::degrees(number(key, value));
+			fixed_orientation = true;
 		} else if (key == "roll") {
 			c.start.roll = tilt::degrees(number(key, value));
+			fixed_orientation = true;
+		} else if (key == "steps") {
+			steps.positions.clear();
+			each_step(key, value, [&](const std::string &v) {
+				try {
+					steps.positions.push_back(tilt::parse_position(v));
+				} catch (const tilt::error &e) {
+					throw tilt::backend_error("dummy scenario: steps=" + value + ": " +
+								  e.what());
+				}
+			});
+		} else if (key == "temps") {
+			steps.temperatures.clear();
+			each_step(key, value, [&](const std::string &v) {
+				steps.temperatures.emplace_back(number(key, v));
+			});
 		} else if (key == "gravity") {
+			fixed_orientation = true;
 			std::array<tilt::g_force, 3> g{};
 			std::istringstream gs(value);
 			std::string part;
@@ -80,8 +126,10 @@ tilt::dummy_config parse_dummy_scenario(const std::string &spec, unsigned long s
 			c.gravity = g;
 		} else if (key == "temp") {
 			c.temperature = tilt::celsius(number(key, value));
+			fixed_temperature = true;
 		} else if (key == "ramp") {
 			c.temperature_ramp_c_per_min = number(key, value);
+			fixed_temperature = true;
 		} else if (key == "vibration") {
 			const auto at = value.find('@');
 			if (at == std::string::npos)
@@ -101,10 +149,37 @@ tilt::dummy_config parse_dummy_scenario(const std::string &spec, unsigned long s
 		} else {
 			throw tilt::backend_error("dummy scenario: unknown item '" + item +
 						  "' (known: demo, pitch, roll, gravity, temp, ramp, "
-						  "vibration, axes, loss, duration)");
+						  "vibration, axes, loss, duration, steps, temps)");
 		}
 	}
+	if (!steps.positions.empty()) {
+		if (fixed_orientation)
+			throw tilt::backend_error("dummy scenario: steps= sets the orientation; drop "
+						  "pitch, roll, gravity and demo");
+		c.start = orientation_of(steps.positions.front());
+	}
+	if (!steps.temperatures.empty()) {
+		if (fixed_temperature)
+			throw tilt::backend_error("dummy scenario: temps= sets the temperature; drop "
+						  "temp and ramp");
+		c.temperature = steps.temperatures.front();
+	}
 	return c;
+}
+
+} // namespace
+
+tilt::dummy_config parse_dummy_scenario(const std::string &spec, unsigned long seed, double rate)
+{
+	dummy_steps steps;
+	return parse_spec(spec, seed, rate, steps);
+}
+
+dummy_steps parse_dummy_steps(const std::string &spec)
+{
+	dummy_steps steps;
+	(void)parse_spec(spec, 1, 0.0, steps);
+	return steps;
 }
 
 std::unique_ptr<tilt::backend> make_backend(const settings &s)

@@ -43,7 +43,11 @@ int main(int argc, char **argv)
 		{"--replay-file", "sensor.replay_file", "CSV capture for the replay backend"},
 		{"--replay-paced", "sensor.replay_paced", "Replay at the file's rate (yes/no)"},
 		{"--dummy-seed", "sensor.dummy_seed", "Seed of the simulated part"},
-		{"--dummy-scenario", "sensor.dummy_scenario", "Scenario of the simulated part"},
+		{"--dummy-scenario", "sensor.dummy_scenario",
+		 "Scenario of the simulated part, comma-separated: demo, pitch=DEG, roll=DEG, "
+		 "gravity=X:Y:Z, temp=C, ramp=C_PER_MIN, vibration=G@HZ, axes=2|3, loss=S, "
+		 "duration=S, steps=P1/P2/... (level, +x, -x, +y, -y, +z, -z, angle:DEG; "
+		 "SIGUSR1 turns the part to the next), temps=C1/C2/... (SIGUSR2: the next)"},
 		{"--publish-rate", "output.publish_rate", "Maximum PropertiesChanged rate, Hz"},
 		{"--deadband", "output.deadband", "Republish angles moved by more than this, degrees"},
 		{"--averaging", "output.averaging", "Samples in the mean"},
@@ -60,6 +64,10 @@ int main(int argc, char **argv)
 		{"--button-samples", "button.samples", "Samples of the button's level capture"},
 		{"--button-debounce-ms", "button.debounce_ms", "Button debounce, ms"},
 	};
+	app.footer("Signals: SIGTERM/SIGINT stop; SIGHUP re-reads the configuration and the stored "
+		   "calibration; with the dummy backend SIGUSR1 turns the simulated part to the next "
+		   "of its steps= positions (a 400 ms turn, then still) and SIGUSR2 moves its die "
+		   "temperature to the next of its temps= (over 1.5 s).");
 	std::vector<std::pair<CLI::Option *, std::string>> given;
 	static std::string values[std::size(table)];
 	for (std::size_t i = 0; i < std::size(table); ++i)

@@ -83,10 +83,6 @@ struct manager_callbacks {
 	{
 		return guarded("Failed to read samples", [u] { static_cast<manager *>(u)->on_samples_ready(); });
 	}
-	static int publish(sd_event_source *, uint64_t, void *u)
-	{
-		return guarded("Failed to publish", [u] { static_cast<manager *>(u)->on_publish(); });
-	}
 	static int emit(sd_event_source *, void *u)
 	{
 		return guarded("Failed to emit PropertiesChanged", [u] { static_cast<manager *>(u)->on_emit(); });
@@ -102,6 +98,12 @@ struct manager_callbacks {
 	static int hangup(sd_event_source *, const struct signalfd_siginfo *, void *u)
 	{
 		return guarded("Failed to reload", [u] { static_cast<manager *>(u)->on_reload(); });
+	}
+	static int steer(sd_event_source *, const struct signalfd_siginfo *si, void *u)
+	{
+		return guarded("Failed to move the simulated part", [u, si] {
+			static_cast<manager *>(u)->on_steer(si->ssi_signo == SIGUSR2);
+		});
 	}
 };
 
@@ -122,6 +124,8 @@ manager::manager(startup s, backend_factory factory)
 	sigaddset(&mask, SIGTERM);
 	sigaddset(&mask, SIGINT);
 	sigaddset(&mask, SIGHUP);
+	sigaddset(&mask, SIGUSR1);
+	sigaddset(&mask, SIGUSR2);
 	sigprocmask(SIG_BLOCK, &mask, nullptr);
 	for (int sig : {SIGTERM, SIGINT}) {
 		sd_event_source *src = nullptr;
@@ -132,6 +136,12 @@ manager::manager(startup s, backend_factory factory)
 		sd_event_source *src = nullptr;
 		check(sd_event_add_signal(e, &src, SIGHUP, manager_callbacks::hangup, this),
 		      "Failed to watch SIGHUP");
+		signal_sources_.emplace_back(src);
+	}
+	for (int sig : {SIGUSR1, SIGUSR2}) {
+		sd_event_source *src = nullptr;
+		check(sd_event_add_signal(e, &src, sig, manager_callbacks::steer, this),
+		      "Failed to watch SIGUSR1/SIGUSR2");
 		signal_sources_.emplace_back(src);
 	}
 
@@ -157,10 +167,6 @@ manager::manager(startup s, backend_factory factory)
 	check(sd_bus_attach_event(b, e, SD_EVENT_PRIORITY_NORMAL), "Failed to attach the bus");
 
 	sd_event_source *src = nullptr;
-	check(sd_event_add_time(e, &src, CLOCK_MONOTONIC, 0, 1000, manager_callbacks::publish, this),
-	      "Failed to add the publish timer");
-	publish_source_.reset(src);
-	sd_event_source_set_enabled(src, SD_EVENT_OFF);
 	check(sd_event_add_defer(e, &src, manager_callbacks::emit, this), "Failed to add the emitter");
 	emit_source_.reset(src);
 	sd_event_source_set_enabled(src, SD_EVENT_OFF);
@@ -216,6 +222,9 @@ void manager::open_backend()
 {
 	try {
 		backend_ = factory_(cfg_);
+		steering_.reset();
+		if (cfg_.backend == backend_kind::dummy)
+			steering_.emplace(parse_dummy_steps(cfg_.dummy_scenario));
 	} catch (const std::exception &e) {
 		if (sensor_state_ != "no-sensor" || read_failures_ == 0)
 			log_warning(std::string("No sensor: ") + e.what() + "; retrying every second");
@@ -391,7 +400,20 @@ void manager::after_batch(std::size_t n)
 		return;
 	const auto t = now();
 	ping_watchdog(t);
+	if (t < next_publish_)
+		return;
+	// Publishing rides on the sample wakeups (no timer of its own) on a grid of
+	// 1/publish_rate: never two in one period, and no drift from late batches.
+	const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+		std::chrono::duration<double>(1.0 / cfg_.publish_rate));
+	next_publish_ = t - next_publish_ < period ? next_publish_ + period : t + period;
+	publish_reading();
+}
 
+void manager::publish_reading()
+{
+	// The mean becomes a reading (calibration, angles, accuracy) only here, at
+	// the publish rate: per sample the pipeline only sums.
 	const tilt::reading r = pipeline_->current_reading();
 	live_.averaging = static_cast<std::uint32_t>(r.averaged);
 	if (r.averaged > 0) {
@@ -410,8 +432,13 @@ void manager::after_batch(std::size_t n)
 			log_notice(alarm_.active() ? "Slope alarm on: beyond " + std::to_string(cfg_.alarm.angle) + "°"
 						   : "Slope alarm off");
 	}
-	fresh_reading_ = true;
-	schedule_publish();
+	mark(policy_.update(live_));
+	if (pending_props_ != 0) {
+		// Everything of this wakeup is marked: emit now rather than in one more
+		// loop iteration.
+		sd_event_source_set_enabled(emit_source_.get(), SD_EVENT_OFF);
+		on_emit();
+	}
 }
 
 void manager::ping_watchdog(std::chrono::nanoseconds t)
@@ -427,33 +454,6 @@ void manager::ping_watchdog(std::chrono::nanoseconds t)
 }
 
 // --- publishing --------------------------------------------------------------
-
-void manager::schedule_publish()
-{
-	int enabled = SD_EVENT_OFF;
-	sd_event_source_get_enabled(publish_source_.get(), &enabled);
-	if (enabled != SD_EVENT_OFF)
-		return;
-	const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
-		std::chrono::duration<double>(1.0 / cfg_.publish_rate));
-	auto at = last_publish_ + period;
-	const auto t = now();
-	if (at < t)
-		at = t;
-	sd_event_source_set_time(publish_source_.get(),
-				 static_cast<std::uint64_t>(
-					 std::chrono::duration_cast<std::chrono::microseconds>(at).count()));
-	sd_event_source_set_enabled(publish_source_.get(), SD_EVENT_ONESHOT);
-}
-
-void manager::on_publish()
-{
-	last_publish_ = now();
-	if (!fresh_reading_)
-		return;
-	fresh_reading_ = false;
-	mark(policy_.update(live_));
-}
 
 void manager::mark(std::uint32_t props)
 {
@@ -798,6 +798,26 @@ void manager::on_button()
 	} catch (const bus_error &e) {
 		log_warning(std::string("Button: ") + e.what() + ", ignoring");
 	}
+}
+
+void manager::on_steer(bool temperature)
+{
+	auto *dummy = dynamic_cast<tilt::dummy_backend *>(backend_.get());
+	const char *sig = temperature ? "SIGUSR2" : "SIGUSR1";
+	if (!dummy || !steering_) {
+		log_warning(std::string(sig) + ": only the dummy backend's part can be moved, ignoring");
+		return;
+	}
+	if (!(temperature ? steering_->has_temperatures() : steering_->has_positions())) {
+		log_warning(std::string(sig) + ": " +
+			    (temperature ? steering_->next_temperature(*dummy) : steering_->next_position(*dummy)) +
+			    ", ignoring");
+		return;
+	}
+	const std::string to = temperature ? steering_->next_temperature(*dummy)
+					   : steering_->next_position(*dummy);
+	log_notice(std::string(sig) + ": simulated part " +
+		   (temperature ? "heats or cools to " : "turns to ") + to);
 }
 
 void manager::on_reload()

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The manager owns tiltd's state and every event source: the backend and its
-// sample source, the pipeline, the publish timer and the batched PropertiesChanged
+// sample source, the pipeline, the publishing and the batched PropertiesChanged
 // emission, the capture in progress, the GPIO lines, signals and the watchdog.
 // bus.cpp and calibration_bus.cpp only marshal D-Bus messages to and from it.
 #pragma once
@@ -17,6 +17,7 @@
 #include "alarm.hpp"
 #include "capture_session.hpp"
 #include "config.hpp"
+#include "dummy_steering.hpp"
 #include "gpio.hpp"
 #include "publish_policy.hpp"
 #include "sd_handles.hpp"
@@ -89,11 +90,11 @@ public:
 private:
 	// Event callbacks (static trampolines in manager.cpp call these).
 	void on_samples_ready();
-	void on_publish();
 	void on_emit();
 	void on_reconnect();
 	void on_button();
 	void on_reload();
+	void on_steer(bool temperature);
 
 	void on_sample(const tilt::sample &s);
 	void after_batch(std::size_t n);
@@ -106,7 +107,7 @@ private:
 	void load_stored_calibration();
 	void apply_settings(const settings &s);
 	void setup_gpio();
-	void schedule_publish();
+	void publish_reading();
 	void mark(std::uint32_t props);
 	void finish_capture();
 	void fail_capture(const char *error_name, const std::string &message);
@@ -127,13 +128,13 @@ private:
 	bus_ptr bus_;
 	std::vector<slot_ptr> slots_;
 	source_ptr sample_source_;
-	source_ptr publish_source_;
 	source_ptr emit_source_;
 	source_ptr reconnect_source_;
 	source_ptr button_source_;
 	std::vector<source_ptr> signal_sources_;
 
 	std::unique_ptr<tilt::backend> backend_;
+	std::optional<dummy_steering> steering_; // the dummy's steps= and temps=
 	tilt::matrix3 mount_ = tilt::identity3;
 	std::optional<tilt::pipeline> pipeline_;
 	tilt::calibration active_;
@@ -141,8 +142,7 @@ private:
 	reading_values live_;
 	std::string sensor_state_ = "no-sensor";
 	std::uint32_t pending_props_ = 0;
-	std::chrono::nanoseconds last_publish_{};
-	bool fresh_reading_ = false;
+	std::chrono::nanoseconds next_publish_{};
 
 	bool paced_by_timer_ = false;
 	// Replay pacing: samples owed since the last timer tick.

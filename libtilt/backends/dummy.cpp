@@ -216,9 +216,66 @@ deg_per_s dummy_backend::true_yaw_rate_at(std::chrono::nanoseconds t) const
 
 celsius dummy_backend::temperature_at(std::chrono::nanoseconds t) const
 {
-	const double minutes = static_cast<double>(t.count()) / 60e9;
-	const double c = cfg_.temperature.value() + cfg_.temperature_ramp_c_per_min * minutes;
+	double c = 0.0;
+	const auto step = std::upper_bound(
+		temperature_steps_.begin(), temperature_steps_.end(), t,
+		[](std::chrono::nanoseconds x, const temperature_step &s) { return x < s.at; });
+	if (step == temperature_steps_.begin()) {
+		const double minutes = static_cast<double>(t.count()) / 60e9;
+		c = cfg_.temperature.value() + cfg_.temperature_ramp_c_per_min * minutes;
+	} else {
+		const auto &s = *(step - 1);
+		const double frac = s.ramp > 0ns ? std::min(1.0, static_cast<double>((t - s.at).count()) /
+									 static_cast<double>(s.ramp.count()))
+						 : 1.0;
+		c = s.from + (s.to - s.from) * frac;
+	}
 	return celsius(std::clamp(c, error_model::t_min.value(), error_model::t_max.value()));
+}
+
+std::chrono::nanoseconds dummy_backend::present() const
+{
+	// Paced, the samples real time has already produced belong to the past even
+	// when nobody has read them yet.
+	return time_of(cfg_.paced ? std::max(next_index_, realtime_index()) : next_index_);
+}
+
+void dummy_backend::steer(const scenario_segment &seg)
+{
+	if (seg.duration < 0ns)
+		throw backend_error("simulated sensor: a steering segment has a negative duration");
+	const auto t = present();
+	const orientation here = orientation_at(t);
+	const auto it = std::upper_bound(segment_end_.begin(), segment_end_.end(), t);
+	const auto k = static_cast<std::size_t>(it - segment_end_.begin());
+	if (k < cfg_.scenario.size()) {
+		// Cut the running segment at the present: a linear ramp cut short at
+		// `here` follows the same path up to it.
+		auto &cut = cfg_.scenario[k];
+		cut.duration = t - (segment_end_[k] - cut.duration);
+		cut.target = here;
+		cfg_.scenario.resize(k + 1);
+	} else {
+		const auto end = segment_end_.empty() ? 0ns : segment_end_.back();
+		if (t > end)
+			cfg_.scenario.push_back(scenario_segment::hold(t - end, here));
+	}
+	cfg_.scenario.push_back(seg);
+	cfg_.gravity.reset();
+	segment_end_.clear();
+	std::chrono::nanoseconds end{};
+	for (const auto &s : cfg_.scenario) {
+		end += s.duration;
+		segment_end_.push_back(end);
+	}
+}
+
+void dummy_backend::steer_temperature(celsius to, std::chrono::nanoseconds ramp)
+{
+	if (ramp < 0ns)
+		throw backend_error("simulated sensor: a temperature ramp has a negative duration");
+	const auto t = present();
+	temperature_steps_.push_back({t, ramp, temperature_at(t).value(), to.value()});
 }
 
 void dummy_backend::drain_timer() const

@@ -8,13 +8,125 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <string>
 
+#include <dlfcn.h>
 #include <iio.h>
 
 #include "tilt/error.hpp"
 #include "tilt/mount.hpp"
 
 namespace tilt {
+
+namespace {
+
+// libiio is opened with dlopen when the first IIO backend is made, not linked:
+// its dependency tree (libxml2 and ICU, libusb, avahi, libdbus) costs about
+// 1.4 MB of resident memory that runs on the dummy or replay backend never use.
+// iio.h still gives the types and, through decltype, each function's exact type.
+#define TILT_IIO_FUNCTIONS(X) \
+	X(iio_buffer_destroy) \
+	X(iio_buffer_end) \
+	X(iio_buffer_first) \
+	X(iio_buffer_get_poll_fd) \
+	X(iio_buffer_refill) \
+	X(iio_buffer_set_blocking_mode) \
+	X(iio_buffer_start) \
+	X(iio_buffer_step) \
+	X(iio_channel_attr_read) \
+	X(iio_channel_attr_read_double) \
+	X(iio_channel_convert) \
+	X(iio_channel_disable) \
+	X(iio_channel_enable) \
+	X(iio_channel_find_attr) \
+	X(iio_channel_get_data_format) \
+	X(iio_channel_get_id) \
+	X(iio_channel_is_output) \
+	X(iio_channel_is_scan_element) \
+	X(iio_context_destroy) \
+	X(iio_context_get_device) \
+	X(iio_context_get_devices_count) \
+	X(iio_create_context_from_uri) \
+	X(iio_device_attr_read) \
+	X(iio_device_attr_read_double) \
+	X(iio_device_attr_write_double) \
+	X(iio_device_create_buffer) \
+	X(iio_device_find_attr) \
+	X(iio_device_get_channel) \
+	X(iio_device_get_channels_count) \
+	X(iio_device_get_id) \
+	X(iio_device_get_label) \
+	X(iio_device_get_name) \
+	X(iio_device_is_trigger) \
+	X(iio_device_set_trigger) \
+	X(iio_strerror)
+
+struct iio_api {
+#define TILT_IIO_MEMBER(name) decltype(&::name) name = nullptr;
+	TILT_IIO_FUNCTIONS(TILT_IIO_MEMBER)
+#undef TILT_IIO_MEMBER
+};
+
+// The dlopen handle, closed with the process (a function-local static).
+class iio_library {
+public:
+	iio_library()
+	{
+		// The soname of libiio 0.x: the runtime package provides it, -dev not needed.
+		handle_ = ::dlopen("libiio.so.0", RTLD_NOW | RTLD_LOCAL);
+		if (!handle_) {
+			const char *e = ::dlerror();
+			error_ = e ? e : "dlopen failed";
+			return;
+		}
+#define TILT_IIO_RESOLVE(name) resolve(api_.name, #name);
+		TILT_IIO_FUNCTIONS(TILT_IIO_RESOLVE)
+#undef TILT_IIO_RESOLVE
+		if (!error_.empty()) {
+			::dlclose(handle_);
+			handle_ = nullptr;
+		}
+	}
+	~iio_library()
+	{
+		if (handle_)
+			::dlclose(handle_);
+	}
+	iio_library(const iio_library &) = delete;
+	iio_library &operator=(const iio_library &) = delete;
+
+	[[nodiscard]] const iio_api *api() const { return handle_ ? &api_ : nullptr; }
+	[[nodiscard]] const std::string &error() const { return error_; }
+
+private:
+	template <class F>
+	void resolve(F &fn, const char *name)
+	{
+		// POSIX guarantees a data pointer from dlsym converts to a function pointer.
+		void *sym = ::dlsym(handle_, name);
+		if (!sym) {
+			if (error_.empty())
+				error_ = std::string("libiio.so.0 has no ") + name;
+			return;
+		}
+		std::memcpy(&fn, &sym, sizeof(fn));
+	}
+
+	void *handle_ = nullptr;
+	iio_api api_;
+	std::string error_;
+};
+
+const iio_api &iio()
+{
+	static const iio_library lib;
+	if (!lib.api())
+		throw backend_error("cannot load libiio: " + lib.error() +
+				    " (install the libiio0 package for the iio backend)");
+	return *lib.api();
+}
+
+} // namespace
 
 unsigned iio_channel_map::accel_axes() const
 {
@@ -87,10 +199,10 @@ matrix3 iio_mount_matrix(std::string_view attribute_text)
 namespace {
 
 struct context_deleter {
-	void operator()(iio_context *c) const { iio_context_destroy(c); }
+	void operator()(iio_context *c) const { iio().iio_context_destroy(c); }
 };
 struct buffer_deleter {
-	void operator()(iio_buffer *b) const { iio_buffer_destroy(b); }
+	void operator()(iio_buffer *b) const { iio().iio_buffer_destroy(b); }
 };
 using context_ptr = std::unique_ptr<iio_context, context_deleter>;
 using buffer_ptr = std::unique_ptr<iio_buffer, buffer_deleter>;
@@ -98,44 +210,44 @@ using buffer_ptr = std::unique_ptr<iio_buffer, buffer_deleter>;
 std::string errno_text(int err)
 {
 	char buf[128];
-	iio_strerror(err, buf, sizeof(buf));
+	iio().iio_strerror(err, buf, sizeof(buf));
 	return buf;
 }
 
 std::string chan_id(const iio_channel *c)
 {
-	const char *id = iio_channel_get_id(c);
+	const char *id = iio().iio_channel_get_id(c);
 	return id ? id : "";
 }
 
 std::vector<iio_channel_desc> describe_channels(const iio_device *dev)
 {
 	std::vector<iio_channel_desc> out;
-	const unsigned n = iio_device_get_channels_count(dev);
+	const unsigned n = iio().iio_device_get_channels_count(dev);
 	out.reserve(n);
 	for (unsigned i = 0; i < n; ++i) {
-		const iio_channel *c = iio_device_get_channel(dev, i);
-		out.push_back({chan_id(c), !iio_channel_is_output(c), iio_channel_is_scan_element(c)});
+		const iio_channel *c = iio().iio_device_get_channel(dev, i);
+		out.push_back({chan_id(c), !iio().iio_channel_is_output(c), iio().iio_channel_is_scan_element(c)});
 	}
 	return out;
 }
 
 double read_channel_attr(const iio_channel *c, const char *attr, double fallback)
 {
-	if (!iio_channel_find_attr(c, attr))
+	if (!iio().iio_channel_find_attr(c, attr))
 		return fallback;
 	double v = 0.0;
-	if (iio_channel_attr_read_double(c, attr, &v) < 0 || !std::isfinite(v))
+	if (iio().iio_channel_attr_read_double(c, attr, &v) < 0 || !std::isfinite(v))
 		return fallback;
 	return v;
 }
 
 std::string read_device_attr(const iio_device *dev, const char *attr)
 {
-	if (!iio_device_find_attr(dev, attr))
+	if (!iio().iio_device_find_attr(dev, attr))
 		return {};
 	char buf[256];
-	const ssize_t n = iio_device_attr_read(dev, attr, buf, sizeof(buf));
+	const ssize_t n = iio().iio_device_attr_read(dev, attr, buf, sizeof(buf));
 	if (n <= 0)
 		return {};
 	std::string s(buf, strnlen(buf, sizeof(buf)));
@@ -157,7 +269,7 @@ struct lane {
 	[[nodiscard]] std::int64_t decode(const char *sample_start) const
 	{
 		unsigned char tmp[8] = {};
-		iio_channel_convert(chn, tmp, sample_start + offset);
+		iio().iio_channel_convert(chn, tmp, sample_start + offset);
 		switch (bytes) {
 		case 1: {
 			std::uint8_t u;
@@ -240,14 +352,14 @@ struct iio_backend::impl {
 
 iio_device *iio_backend::impl::find_device() const
 {
-	const unsigned n = iio_context_get_devices_count(ctx.get());
+	const unsigned n = iio().iio_context_get_devices_count(ctx.get());
 	for (unsigned i = 0; i < n; ++i) {
-		iio_device *d = iio_context_get_device(ctx.get(), i);
-		if (iio_device_is_trigger(d))
+		iio_device *d = iio().iio_context_get_device(ctx.get(), i);
+		if (iio().iio_device_is_trigger(d))
 			continue;
-		const char *name = iio_device_get_name(d);
-		const char *label = iio_device_get_label(d);
-		const char *id = iio_device_get_id(d);
+		const char *name = iio().iio_device_get_name(d);
+		const char *label = iio().iio_device_get_label(d);
+		const char *id = iio().iio_device_get_id(d);
 		if (!opts.device.empty()) {
 			if (iio_device_matches(opts.device, name ? name : "", label ? label : "",
 					       id ? id : ""))
@@ -263,7 +375,7 @@ iio_device *iio_backend::impl::find_device() const
 void iio_backend::impl::open()
 {
 	errno = 0;
-	ctx.reset(iio_create_context_from_uri(opts.uri.c_str()));
+	ctx.reset(iio().iio_create_context_from_uri(opts.uri.c_str()));
 	if (!ctx) {
 		const int err = errno ? errno : ENODEV;
 		throw backend_error("cannot open IIO context '" + opts.uri + "': " + errno_text(err) +
@@ -287,23 +399,23 @@ void iio_backend::impl::configure()
 {
 	const auto descs = describe_channels(dev);
 	const auto map = match_iio_channels(descs);
-	const char *name = iio_device_get_name(dev);
-	const char *id = iio_device_get_id(dev);
-	const char *label = iio_device_get_label(dev);
+	const char *name = iio().iio_device_get_name(dev);
+	const char *id = iio().iio_device_get_id(dev);
+	const char *label = iio().iio_device_get_label(dev);
 	if (!map.usable())
 		throw backend_error(std::string("IIO device '") + (name ? name : id) +
 				    "' has no buffered accel x/y channels: not an accelerometer");
 
-	const unsigned nch = iio_device_get_channels_count(dev);
+	const unsigned nch = iio().iio_device_get_channels_count(dev);
 	for (unsigned i = 0; i < nch; ++i)
-		iio_channel_disable(iio_device_get_channel(dev, i));
+		iio().iio_channel_disable(iio().iio_device_get_channel(dev, i));
 
 	auto bind = [&](lane &l, int index, bool scaled) {
 		l = lane{};
 		if (index < 0)
 			return;
-		l.chn = iio_device_get_channel(dev, static_cast<unsigned>(index));
-		const iio_data_format *fmt = iio_channel_get_data_format(l.chn);
+		l.chn = iio().iio_device_get_channel(dev, static_cast<unsigned>(index));
+		const iio_data_format *fmt = iio().iio_channel_get_data_format(l.chn);
 		l.bytes = fmt->length / 8;
 		l.is_signed = fmt->is_signed;
 		if (l.bytes != 1 && l.bytes != 2 && l.bytes != 4 && l.bytes != 8)
@@ -312,7 +424,7 @@ void iio_backend::impl::configure()
 		if (scaled)
 			l.scaling = {read_channel_attr(l.chn, "scale", 1.0),
 				     read_channel_attr(l.chn, "offset", 0.0)};
-		iio_channel_enable(l.chn);
+		iio().iio_channel_enable(l.chn);
 	};
 	for (std::size_t a = 0; a < 3; ++a)
 		bind(accel[a], map.accel[a], true);
@@ -326,8 +438,8 @@ void iio_backend::impl::configure()
 	mount = identity3;
 	std::string mm;
 	char text[256];
-	if (iio_channel_find_attr(accel[0].chn, "mount_matrix") &&
-	    iio_channel_attr_read(accel[0].chn, "mount_matrix", text, sizeof(text)) > 0)
+	if (iio().iio_channel_find_attr(accel[0].chn, "mount_matrix") &&
+	    iio().iio_channel_attr_read(accel[0].chn, "mount_matrix", text, sizeof(text)) > 0)
 		mm = text;
 	if (mm.empty())
 		mm = read_device_attr(dev, "in_accel_mount_matrix");
@@ -340,12 +452,12 @@ void iio_backend::impl::configure()
 	// The device's own trigger (<name>-dev<N>) when it has one; otherwise the
 	// trigger already set (e.g. an hrtimer set up by the integrator) is kept.
 	const std::string own = own_trigger_name(name ? name : "", id ? id : "");
-	const unsigned ndev = iio_context_get_devices_count(ctx.get());
+	const unsigned ndev = iio().iio_context_get_devices_count(ctx.get());
 	for (unsigned i = 0; i < ndev; ++i) {
-		const iio_device *t = iio_context_get_device(ctx.get(), i);
-		const char *tname = iio_device_get_name(t);
-		if (iio_device_is_trigger(t) && tname && own == tname) {
-			const int ret = iio_device_set_trigger(dev, t);
+		const iio_device *t = iio().iio_context_get_device(ctx.get(), i);
+		const char *tname = iio().iio_device_get_name(t);
+		if (iio().iio_device_is_trigger(t) && tname && own == tname) {
+			const int ret = iio().iio_device_set_trigger(dev, t);
 			if (ret < 0 && ret != -EBUSY)
 				throw backend_error("cannot set trigger " + own + " on " + id + ": " +
 						    errno_text(-ret));
@@ -353,8 +465,8 @@ void iio_backend::impl::configure()
 		}
 	}
 
-	if (opts.sample_rate_hz > 0.0 && iio_device_find_attr(dev, "sampling_frequency")) {
-		const int ret = iio_device_attr_write_double(dev, "sampling_frequency",
+	if (opts.sample_rate_hz > 0.0 && iio().iio_device_find_attr(dev, "sampling_frequency")) {
+		const int ret = iio().iio_device_attr_write_double(dev, "sampling_frequency",
 							     opts.sample_rate_hz);
 		if (ret < 0)
 			throw backend_error("IIO device " + std::string(id) +
@@ -363,8 +475,8 @@ void iio_backend::impl::configure()
 					    errno_text(-ret) + " (see sampling_frequency_available)");
 	}
 	double rate = 0.0;
-	if (iio_device_find_attr(dev, "sampling_frequency") &&
-	    iio_device_attr_read_double(dev, "sampling_frequency", &rate) < 0)
+	if (iio().iio_device_find_attr(dev, "sampling_frequency") &&
+	    iio().iio_device_attr_read_double(dev, "sampling_frequency", &rate) < 0)
 		rate = 0.0;
 
 	info = {};
@@ -386,17 +498,17 @@ void iio_backend::impl::configure()
 void iio_backend::impl::start()
 {
 	errno = 0;
-	buf.reset(iio_device_create_buffer(dev, batch, false));
+	buf.reset(iio().iio_device_create_buffer(dev, batch, false));
 	if (!buf) {
 		const int err = errno ? errno : EIO;
 		throw backend_error(std::string("cannot start buffered capture on ") +
-				    iio_device_get_id(dev) + ": " + errno_text(err) +
+				    iio().iio_device_get_id(dev) + ": " + errno_text(err) +
 				    (err == EBUSY ? " (another program holds the buffer)" : ""));
 	}
-	int ret = iio_buffer_set_blocking_mode(buf.get(), false);
+	int ret = iio().iio_buffer_set_blocking_mode(buf.get(), false);
 	if (ret < 0)
 		throw backend_error("cannot make the IIO buffer non-blocking: " + errno_text(-ret));
-	ret = iio_buffer_get_poll_fd(buf.get());
+	ret = iio().iio_buffer_get_poll_fd(buf.get());
 	if (ret < 0)
 		throw backend_error("IIO buffer has no poll fd: " + errno_text(-ret));
 	fd = ret;
@@ -454,7 +566,7 @@ read_status iio_backend::read(const sample_sink &sink, std::size_t max_samples)
 	std::size_t n = 0;
 	while (n < max_samples) {
 		if (d.cursor >= d.end) {
-			const ssize_t ret = iio_buffer_refill(d.buf.get());
+			const ssize_t ret = iio().iio_buffer_refill(d.buf.get());
 			if (ret == -EAGAIN || ret == -EINTR || ret == 0)
 				break;
 			if (ret < 0) {
@@ -465,12 +577,12 @@ read_status iio_backend::read(const sample_sink &sink, std::size_t max_samples)
 				throw backend_error("reading the IIO buffer failed: " +
 						    errno_text(static_cast<int>(-ret)));
 			}
-			const char *start = static_cast<const char *>(iio_buffer_start(d.buf.get()));
-			d.step = iio_buffer_step(d.buf.get());
+			const char *start = static_cast<const char *>(iio().iio_buffer_start(d.buf.get()));
+			d.step = iio().iio_buffer_step(d.buf.get());
 			auto place = [&](lane &l) {
 				if (l.present())
 					l.offset = static_cast<const char *>(
-							   iio_buffer_first(d.buf.get(), l.chn)) -
+							   iio().iio_buffer_first(d.buf.get(), l.chn)) -
 						   start;
 			};
 			for (auto &l : d.accel)
@@ -479,7 +591,7 @@ read_status iio_backend::read(const sample_sink &sink, std::size_t max_samples)
 			place(d.temp);
 			place(d.timestamp);
 			d.cursor = start;
-			d.end = static_cast<const char *>(iio_buffer_end(d.buf.get()));
+			d.end = static_cast<const char *>(iio().iio_buffer_end(d.buf.get()));
 			if (d.step <= 0)
 				d.end = d.cursor;
 		}

@@ -356,11 +356,17 @@ void compensate_temperature(const std::vector<point_view> &points, std::size_t r
 		pcs.push_back(coefficients_at(points[k], cal, n));
 		gains = gains && pcs.back().all_gains;
 	}
-	// The reference point keeps what the method computed there.
-	for (unsigned i = 0; i < n; ++i) {
-		pcs[ref_index].offset[i] = cal.axis[i].offset.c;
-		pcs[ref_index].gain[i] = cal.axis[i].gain.c;
-	}
+	// The reference point keeps what the method computed there; the others
+	// move by the change of the same estimate between the points. The method's
+	// own estimate (a least-squares W, a level offset) and the per-point one
+	// (pair midpoints) differ by a bias — e.g. a square nonlinearity shifts a
+	// midpoint — that is the same at every temperature and cancels here.
+	const point_coefficients at_ref = pcs[ref_index];
+	for (std::size_t k = 0; k < pcs.size(); ++k)
+		for (unsigned i = 0; i < n; ++i) {
+			pcs[k].offset[i] = cal.axis[i].offset.c + (pcs[k].offset[i] - at_ref.offset[i]);
+			pcs[k].gain[i] = cal.axis[i].gain.c * (pcs[k].gain[i] / at_ref.gain[i]);
+		}
 	for (unsigned i = 0; i < n; ++i) {
 		std::vector<temperature_point> off, gain;
 		for (std::size_t k = 0; k < points.size(); ++k) {

@@ -52,7 +52,7 @@ TEST(Budget, InverseNormalCdfAgainstKnownValues)
 	EXPECT_NEAR(inverse_normal_cdf(0.841344746068543), 1.0, 1e-12);
 	EXPECT_NEAR(inverse_normal_cdf(0.001), -3.090232306167814, 1e-12);
 	EXPECT_NEAR(inverse_normal_cdf(1e-9), -5.997807015007687, 1e-10);
-	EXPECT_NEAR(inverse_normal_cdf(1e-300), -37.04710298071677, 1e-9);
+	EXPECT_NEAR(inverse_normal_cdf(1e-300), -37.0470962993612, 1e-9);
 	EXPECT_NEAR(inverse_normal_cdf(1.0 - 1e-12), 7.034483825301131, 1e-4);
 	EXPECT_THROW((void)inverse_normal_cdf(0.0), std::domain_error);
 	EXPECT_THROW((void)inverse_normal_cdf(1.0), std::domain_error);

@@ -14,13 +14,15 @@ using namespace tilt;
 namespace {
 
 std::vector<capture_result> take(test::synthetic_part &part, std::initializer_list<const char *> where,
-				 std::initializer_list<double> temps)
+				 std::initializer_list<double> temps, double jitter = 0.4)
 {
 	std::vector<capture_result> out;
 	for (double t : temps)
 		for (const char *w : where)
 			// A chamber point is never exactly on its setpoint.
-			out.push_back(part.capture(parse_position(w), celsius(t + 0.4 * std::sin(out.size()))));
+			out.push_back(part.capture(
+				parse_position(w),
+				celsius(t + jitter * std::sin(static_cast<double>(out.size())))));
 	return out;
 }
 
@@ -92,9 +94,8 @@ TEST(Calibrate, SixPositionRecoversCoefficientsOfALinearPart)
 {
 	test::synthetic_part part;
 	part.truth = test::awkward_truth(true, false, true);
-	auto caps = take(part, six, {-40, 25, 85});
-	for (auto &c : caps) // exact setpoints: coefficients comparable to the truth
-		c.temperature = celsius(std::round(c.temperature.value()));
+	// Exact setpoints: the coefficients are comparable to the truth.
+	const auto caps = take(part, six, {-40, 25, 85}, 0.0);
 	const auto cal = calibrate(caps, {});
 	for (std::size_t i = 0; i < 3; ++i) {
 		EXPECT_NEAR(cal.axis[i].offset.c, part.truth.axis[i].offset.c, 1e-9);

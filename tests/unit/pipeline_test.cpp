@@ -109,7 +109,8 @@ TEST(Pipeline, EndToEndCalibratedAnglesAndAccuracy)
 		EXPECT_GT(std::fabs(u.pitch.value() - 8.0) + std::fabs(u.roll.value() + 4.0), 0.3);
 		EXPECT_GT(r.accuracy.value(), std::fabs(r.pitch.value() - 8.0));
 		EXPECT_LT(r.accuracy.value(), 1.0);
-		EXPECT_GT(u.accuracy.value(), 7.0);
+		// Table 1 "before" terms with the noise of a 100-sample mean: 107 mg at 8°.
+		EXPECT_GT(u.accuracy.value(), 6.0);
 	}
 }
 

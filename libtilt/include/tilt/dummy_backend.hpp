@@ -123,6 +123,22 @@ public:
 	[[nodiscard]] celsius temperature_at(std::chrono::nanoseconds t) const;
 	[[nodiscard]] std::uint64_t samples_emitted() const { return next_index_; }
 
+	// Steering at run time, what a hand turning the part or a chamber's new
+	// setpoint does (tiltd's SIGUSR1/SIGUSR2). Both take effect at the simulated
+	// present: the next sample not yet due (paced) or not yet read (unpaced), so
+	// samples already made are never changed and a run stays deterministic for a
+	// given sequence of calls.
+	//
+	// The rest of the scenario is replaced by `seg`, which starts from the
+	// orientation the part has now; its target is held afterwards. A fixed
+	// `gravity` of the config ends here (the ramp starts from `start`).
+	void steer(const scenario_segment &seg);
+	// The die temperature moves linearly from its present value to `to` over
+	// `ramp`, then holds; the configured temperature ramp ends here.
+	void steer_temperature(celsius to, std::chrono::nanoseconds ramp);
+	// The simulated present, as defined above.
+	[[nodiscard]] std::chrono::nanoseconds present() const;
+
 private:
 	[[nodiscard]] std::chrono::nanoseconds time_of(std::uint64_t index) const;
 	[[nodiscard]] std::uint64_t index_at(std::chrono::nanoseconds t) const;
@@ -154,6 +170,14 @@ private:
 	celsius offsets_temperature_{};
 	std::chrono::nanoseconds offsets_time_{};
 	bool offsets_cached_ = false;
+	// steer_temperature() calls in time order; empty: the configured ramp.
+	struct temperature_step {
+		std::chrono::nanoseconds at{};
+		std::chrono::nanoseconds ramp{};
+		double from = 0.0;
+		double to = 0.0;
+	};
+	std::vector<temperature_step> temperature_steps_;
 };
 
 } // namespace tilt

@@ -14,7 +14,7 @@ export TILT_MODDIR=${1:?usage: run-guest.sh MODDIR}
 HERE=$(cd "$(dirname "$0")" && pwd)
 : "${TILT_RESULTS:?}"
 RESULT=$TILT_RESULTS/result.txt
-SUITE_TIMEOUT=${TILT_SUITE_TIMEOUT:-240}
+SUITE_TIMEOUT=${TILT_SUITE_TIMEOUT:-300}
 : >"$RESULT"
 
 SUITE=setup

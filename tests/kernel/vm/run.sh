@@ -16,7 +16,7 @@ START=$(date +%s)
 ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
 VM_DIR=$ROOT/tests/kernel/vm
 OUT_BASE=${TILT_KERNEL_OUT:-$ROOT/build/kernel}
-TIMEOUT=${TILT_VM_TIMEOUT:-480}
+TIMEOUT=${TILT_VM_TIMEOUT:-600}
 KERNELS=${TILT_KERNELS:-61 612}
 
 say() { echo "test-kernel: $*"; }
@@ -32,8 +32,8 @@ done
 BUSYBOX=/bin/busybox
 [ -x "$BUSYBOX" ] && "$BUSYBOX" --list | grep -qx insmod ||
 	die "static busybox missing at $BUSYBOX: run 'make deps' (busybox-static)"
-file -L "$BUSYBOX" 2>/dev/null | grep -q 'statically linked' ||
-	die "$BUSYBOX is not the static busybox: run 'make deps' (busybox-static)"
+dpkg-query -W -f='${db:Status-Status}' busybox-static 2>/dev/null | grep -qx installed ||
+	die "$BUSYBOX is not the static busybox the initramfs needs: run 'make deps' (busybox-static)"
 
 mkdir -p "$OUT_BASE"
 exec 8>"$OUT_BASE/.lock"

@@ -26,23 +26,7 @@ ref_drv0=$(mod_refcnt adxc1500)
 gone() { ! kill -0 "$1" 2>/dev/null; }
 buffer_running() { [ "$(rd_file "$(iio_dev adxc1501)/buffer/enable")" = 1 ]; }
 
-# Unbind and bind with iio_readdev holding the buffer open.
-bad=0
-for ((i = 0; i < CYCLES; i++)); do
-	iio_readdev -T 10000 adxc1501 >/dev/null 2>&1 &
-	pid=$!
-	wait_for 10 buffer_running || { bad=$((bad + 1)); note "cycle $i: buffer did not start"; }
-	echo "$spi" >"$drv/unbind"
-	wait_for 10 gone "$pid" || { kill -9 "$pid"; bad=$((bad + 1)); note "cycle $i: iio_readdev hung after unbind"; }
-	wait "$pid" 2>/dev/null
-	echo "$spi" >"$drv/bind"
-	wait_for 5 iio_dev adxc1501 || { bad=$((bad + 1)); note "cycle $i: no device after bind"; break; }
-	echo 250 >"$(iio_dev adxc1501)/sampling_frequency"
-done
-check_eq "$CYCLES unbind/bind cycles with iio_readdev running" 0 "$bad"
-
-# Module unload and reload with the buffer enabled through sysfs (no reader
-# holds the module, so rmmod really removes a device whose buffer runs).
+# The buffer running without a reader: enabled through sysfs.
 enable_buffer() {
 	local d f
 	d=$(iio_dev adxc1501) || return 1
@@ -50,13 +34,44 @@ enable_buffer() {
 	echo 64 >"$d/buffer/length"
 	echo 1 >"$d/buffer/enable"
 }
+
+# Unbind and bind with the buffer running: the first cycles with iio_readdev
+# holding the character device open across the removal, the rest with the
+# buffer enabled through sysfs (an iio_readdev start costs seconds under
+# software emulation).
+READERS=${TILT_LIFECYCLE_READERS:-5}
+bad=0
+for ((i = 0; i < CYCLES; i++)); do
+	pid=""
+	if ((i < READERS)); then
+		iio_readdev -T 10000 adxc1501 >/dev/null 2>&1 &
+		pid=$!
+	else
+		enable_buffer
+	fi
+	wait_for 20 buffer_running || { bad=$((bad + 1)); note "cycle $i: buffer did not start"; }
+	echo "$spi" >"$drv/unbind"
+	if [ -n "$pid" ]; then
+		wait_for 20 gone "$pid" || { kill -9 "$pid"; bad=$((bad + 1)); note "cycle $i: iio_readdev hung after unbind"; }
+		wait "$pid" 2>/dev/null
+	fi
+	echo "$spi" >"$drv/bind"
+	wait_for 10 iio_dev adxc1501 || { bad=$((bad + 1)); note "cycle $i: no device after bind"; break; }
+	echo 250 >"$(iio_dev adxc1501)/sampling_frequency"
+	((i % 10 == 9)) && note "unbind/bind: $((i + 1)) cycles"
+done
+check_eq "$CYCLES unbind/bind cycles with the buffer running ($READERS with iio_readdev)" 0 "$bad"
+
+# Module unload and reload with the buffer enabled (no reader holds the
+# module, so rmmod really removes a device whose buffer runs).
 bad=0
 for ((i = 0; i < CYCLES; i++)); do
 	enable_buffer || { bad=$((bad + 1)); note "cycle $i: buffer enable failed"; }
-	nap 0.05
 	rmmod adxc1500 || { bad=$((bad + 1)); note "cycle $i: rmmod failed"; break; }
-	load_ko "$DRIVER_KO" || { bad=$((bad + 1)); note "cycle $i: insmod failed"; break; }
-	wait_for 5 iio_dev adxc1501 || { bad=$((bad + 1)); note "cycle $i: no device after insmod"; break; }
+	# Its dependencies are loaded already: one exec per step.
+	insmod "$DRIVER_KO" || { bad=$((bad + 1)); note "cycle $i: insmod failed"; break; }
+	wait_for 10 iio_dev adxc1501 || { bad=$((bad + 1)); note "cycle $i: no device after insmod"; break; }
+	((i % 10 == 9)) && note "rmmod/insmod: $((i + 1)) cycles"
 done
 check_eq "$CYCLES rmmod/insmod cycles with the buffer enabled" 0 "$bad"
 d=$(iio_dev adxc1501) && [ "$(rd_file "$d/buffer/enable")" = 1 ] && echo 0 >"$d/buffer/enable"

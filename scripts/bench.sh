@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# make bench: the accuracy Monte Carlo and the performance figures. Measures and
+# prints; the targets are printed beside the figures, never asserted in tests.
+#   scripts/bench.sh BUILD_DIR
+set -euo pipefail
+
+BUILD=$(cd "${1:-build}" && pwd)
+BIN=$BUILD/bin
+src=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d /tmp/tilt-bench.XXXXXX)
+TILTD_PID=
+BUS_PID=
+cleanup() {
+	[ -n "$TILTD_PID" ] && kill -TERM "$TILTD_PID" 2>/dev/null && wait "$TILTD_PID" 2>/dev/null
+	[ -n "$BUS_PID" ] && kill "$BUS_PID" 2>/dev/null && wait "$BUS_PID" 2>/dev/null
+	rm -rf "$work"
+}
+trap cleanup EXIT
+
+for b in bench_accuracy_mc bench_pipeline bench_pipeline_instructions; do
+	[ -x "$BIN/$b" ] || cmake --build "$BUILD" --target "$b" -j 2
+done
+
+section() { printf '\n=== %s\n\n' "$1"; }
+
+section "Accuracy Monte Carlo (tests/bench/accuracy_mc.cpp)"
+"$BIN/bench_accuracy_mc" --parts "${TILT_BENCH_PARTS:-1000}"
+
+section "Pipeline timing (Google Benchmark, tests/bench/pipeline_bench.cpp)"
+"$BIN/bench_pipeline" --benchmark_min_time=0.5 2>&1 | grep -v 'Library was built as DEBUG'
+
+section "Instructions per sample (callgrind, tests/bench/pipeline_instructions.cpp)"
+# Two runs with different sample counts: the difference of the instruction counts
+# over the difference of the samples is the per-sample cost, setup cancelled.
+instructions() { # SAMPLES READ_EVERY
+	valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" \
+		"$BIN/bench_pipeline_instructions" "$1" "$2" >/dev/null 2>"$work/cg.log"
+	sed -n 's/^==[0-9]*== Collected : \([0-9]*\)$/\1/p' "$work/cg.log"
+}
+per_sample() { # READ_EVERY
+	local n1=200000 n2=1000000 i1 i2
+	i1=$(instructions $n1 "$1")
+	i2=$(instructions $n2 "$1")
+	echo $(( (i2 - i1) / (n2 - n1) ))
+}
+if command -v valgrind >/dev/null; then
+	echo "instructions per sample: $(per_sample 100) (target < 200)   [push, and a reading every 100th sample as tiltd at 10 Hz]"
+	echo "instructions per sample: $(per_sample 0) (push only)"
+else
+	echo "valgrind not installed (make deps): instructions per sample not measured"
+fi
+
+section "tiltd at 1 kHz on the dummy backend (CPU share, memory)"
+if [ ! -x "$BIN/tiltd" ]; then
+	echo "tiltd not built: skipped"
+	exit 0
+fi
+cat >"$work/bus.conf" <<CONF
+<!DOCTYPE busconfig PUBLIC "-//freedesktop//DTD D-Bus Bus Configuration 1.0//EN"
+ "http://www.freedesktop.org/standards/dbus/1.0/busconfig.dtd">
+<busconfig>
+  <type>session</type>
+  <listen>unix:path=$work/bus</listen>
+  <auth>EXTERNAL</auth>
+  <policy context="default">
+    <allow send_destination="*" eavesdrop="true"/>
+    <allow eavesdrop="true"/>
+    <allow own="*"/>
+  </policy>
+</busconfig>
+CONF
+dbus-daemon --config-file="$work/bus.conf" --nofork --nopidfile >"$work/dbus.log" 2>&1 &
+BUS_PID=$!
+for _ in $(seq 50); do [ -S "$work/bus" ] && break; sleep 0.1; done
+"$BIN/tiltd" --config=/dev/null --bus-address="unix:path=$work/bus" --backend=dummy \
+	--sample-rate=1000 --state-dir="$work/state" --log=stderr >"$work/tiltd.log" 2>&1 &
+TILTD_PID=$!
+secs=${TILT_BENCH_TILTD_SECONDS:-20}
+sleep 2 # start-up (bus name, first readings) is not the steady state
+if ! kill -0 "$TILTD_PID" 2>/dev/null; then
+	echo "tiltd exited:"; sed 's/^/  /' "$work/tiltd.log"; TILTD_PID=; exit 1
+fi
+ticks() { awk '{ print $14 + $15 }' "/proc/$TILTD_PID/stat"; } # utime + stime
+hz=$(getconf CLK_TCK)
+t0=$(ticks); w0=$(date +%s.%N)
+sleep "$secs"
+t1=$(ticks); w1=$(date +%s.%N)
+rss=$(awk '/^VmRSS/ { print $2 }' "/proc/$TILTD_PID/status")
+hwm=$(awk '/^VmHWM/ { print $2 }' "/proc/$TILTD_PID/status")
+anon=$(awk '/^RssAnon/ { print $2 }' "/proc/$TILTD_PID/status")
+file=$(awk '/^RssFile/ { print $2 }' "/proc/$TILTD_PID/status")
+awk -v t0="$t0" -v t1="$t1" -v w0="$w0" -v w1="$w1" -v hz="$hz" -v rss="$rss" -v hwm="$hwm" \
+	-v anon="$anon" -v file="$file" 'BEGIN {
+	cpu = (t1 - t0) / hz
+	printf "CPU: %.3f s in %.1f s = %.3f %% of one core (target < 0.2 %%; clock tick %d ms)\n",
+		cpu, w1 - w0, 100 * cpu / (w1 - w0), 1000 / hz
+	printf "memory: VmRSS %.2f MB, VmHWM %.2f MB (target < 4 MB); of it RssAnon %.2f MB, RssFile %.2f MB (shared libraries)\n",
+		rss / 1024, hwm / 1024, anon / 1024, file / 1024
+}'

@@ -1,0 +1,222 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# tiltctl's offline subcommands, end to end on real files: one test case per run.
+#   offline_cli.sh TILTCTL CASE
+# Exit status 0 when every check of the case passed.
+set -uo pipefail
+
+TILTCTL=$1
+CASE=$2
+work=$(mktemp -d /tmp/tilt-cli.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+failures=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+ok() { echo "ok: $*"; }
+
+# expect_rc WANT DESCRIPTION [PATTERN] -- COMMAND...: exit status WANT, and with a
+# pattern, stdout+stderr matching it (grep -E).
+expect_rc() {
+	local want=$1 what=$2 pattern=
+	shift 2
+	if [ "$1" != "--" ]; then pattern=$1; shift; fi
+	shift
+	local out rc
+	out=$("$@" 2>&1)
+	rc=$?
+	if [ "$rc" -ne "$want" ]; then
+		fail "$what: exit $rc, expected $want"; sed 's/^/    /' <<<"$out" | head -n 10
+	elif [ -n "$pattern" ] && ! grep -qE -- "$pattern" <<<"$out"; then
+		fail "$what: output does not match /$pattern/"; sed 's/^/    /' <<<"$out" | head -n 10
+	else
+		ok "$what"
+	fi
+}
+
+# py EXPRESSION_FILE_CHECK: a Python assertion over the JSON document on stdin.
+json_check() {
+	local what=$1 code=$2
+	if python3 -c "import json, sys; d = json.load(sys.stdin); assert $code, d" 2>"$work/py.err"; then
+		ok "$what"
+	else
+		fail "$what"; sed 's/^/    /' "$work/py.err" | tail -n 3
+	fi
+}
+
+tc() { "$TILTCTL" "$@"; }
+
+calibration_set() { # DIR MODEL SEED
+	tc simulate --model "$2" --seed "$3" --samples 300 --calibration-set "$1" >/dev/null
+}
+
+case_budget() {
+	expect_rc 0 "Table 1 before" '129\.0 mg' -- tc budget
+	expect_rc 0 "Table 1 after" '22\.4 mg' -- tc budget
+	expect_rc 0 "worst-case degrees" '7\.41 deg.*1\.28 deg' -- tc budget
+	tc --json budget | json_check "JSON totals are the article's" \
+		'abs(d["columns"][0]["total_mg"] - 129) < 1e-9 and abs(d["columns"][1]["total_mg"] - 22.4) < 1e-9 and abs(d["columns"][1]["worst_case_deg"] - 1.28) < 0.005'
+	tc --json budget --averaging 10000 | json_check "more averaging lowers the total" \
+		'len(d["columns"]) == 3 and abs(d["columns"][2]["noise_mg"] - 0.24) < 1e-9 and d["columns"][2]["total_mg"] < 22.4'
+	tc --json budget --sensitivity-mg 30 --offset-mg 15 --nonlinearity-mg 10 \
+		--offset-variation-mg 50 --noise-rms-mg 4 --averaging 1 --k 6 |
+		json_check "custom = Table 1 before" 'abs(d["columns"][2]["total_mg"] - 129) < 1e-9'
+	# P(|z| > k) = 1e-6 gives k = 4.8916...
+	tc --json budget --runs 1000000 --exceedances 1 |
+		json_check "k from the mission profile" 'abs(d["columns"][2]["k_sigma"] - 4.8916) < 1e-3'
+}
+
+case_budget_errors() {
+	expect_rc 2 "--k 0 refused" 'k' -- tc budget --k 0
+	expect_rc 2 "negative mg refused" 'sensitivity' -- tc budget --sensitivity-mg -1
+	expect_rc 2 "--averaging 0 refused" 'averaging' -- tc budget --averaging 0
+	expect_rc 2 "--runs needs --exceedances" -- tc budget --runs 100
+	expect_rc 2 "exceedances above runs refused" 'exceedances' -- tc budget --runs 10 --exceedances 20
+	expect_rc 2 "--k and --runs exclude each other" -- tc budget --k 3 --runs 10 --exceedances 1
+	expect_rc 2 "not a number" -- tc budget --noise-rms-mg abc
+}
+
+case_simulate() {
+	tc simulate --position -x --temperature 85 --samples 250 --seed 3 -o "$work/a.csv"
+	expect_rc 0 "position in the metadata" '^# position=-x$' -- cat "$work/a.csv"
+	expect_rc 0 "temperature in the metadata" '^# temperature_c=85$' -- cat "$work/a.csv"
+	local rows
+	rows=$(grep -vc -e '^#' -e '^time_s' "$work/a.csv")
+	[ "$rows" -eq 250 ] && ok "250 rows" || fail "$rows rows, expected 250"
+	awk -F, '!/^#/ && $1 != "time_s" { s += $2; n++ } END { m = s / n; exit !(m < -0.9 && m > -1.1) }' \
+		"$work/a.csv" && ok "x reads about -1 g" || fail "x does not read -1 g"
+	tc simulate --position -x --temperature 85 --samples 250 --seed 3 -o "$work/b.csv"
+	cmp -s "$work/a.csv" "$work/b.csv" && ok "deterministic from the seed" || fail "same seed, different file"
+	tc simulate --position -x --temperature 85 --samples 250 --seed 4 -o "$work/c.csv"
+	cmp -s "$work/a.csv" "$work/c.csv" && fail "another seed, same file" || ok "another seed, another part"
+	tc simulate --model adxc1500 --pitch 12 --roll -4 --samples 10 -o "$work/d.csv"
+	expect_rc 0 "2-axis part leaves accel_z empty" '^0\.000000000,[^,]+,[^,]+,,' -- cat "$work/d.csv"
+	expect_rc 0 "pitch and roll in the metadata" '^# roll_deg=-4$' -- cat "$work/d.csv"
+	calibration_set "$work/set3" adxc1501 1
+	[ "$(ls "$work/set3" | wc -l)" -eq 24 ] && ok "3-axis set: 6 positions x 3 temperatures + 6 angles" ||
+		fail "3-axis set has $(ls "$work/set3" | wc -l) files"
+	calibration_set "$work/set2" adxc1500 1
+	[ "$(ls "$work/set2" | wc -l)" -eq 21 ] && ok "2-axis set: 5 positions x 3 temperatures + 6 angles" ||
+		fail "2-axis set has $(ls "$work/set2" | wc -l) files"
+}
+
+case_simulate_errors() {
+	expect_rc 2 "bad position" "unknown position 'sideways'" -- tc simulate --position sideways -o "$work/x.csv"
+	expect_rc 2 "wrong model" "unknown model 'adxl345'" -- tc simulate --model adxl345 -o "$work/x.csv"
+	expect_rc 2 "temperature out of range" 'temperature' -- tc simulate --temperature 200 -o "$work/x.csv"
+	expect_rc 2 "no output" '-o FILE' -- tc simulate --position +x
+	expect_rc 2 "position and pitch" 'either' -- tc simulate --position +x --pitch 3 -o "$work/x.csv"
+	expect_rc 2 "zero samples" 'samples' -- tc simulate --samples 0 -o "$work/x.csv"
+	expect_rc 1 "unwritable output" 'cannot|create|open' -- tc simulate -o "$work/no/such/dir/x.csv"
+	[ ! -e "$work/x.csv" ] && ok "nothing written on errors" || fail "a file was written"
+}
+
+case_calibrate() {
+	calibration_set "$work/set" adxc1501 5
+	tc --json calibrate "$work"/set/*.csv -o "$work/cal.json" >"$work/out.json"
+	json_check "auto: six-position with temperature and linearity" \
+		'd["steps"] == "temp-offset+temp-gain+six-position+linearity" and len(d["temperature_points_c"]) == 3 and d["model"] == "adxc1501"' <"$work/out.json"
+	json_check "small residual" 'd["residual_rms_mg"] < 2.0' <"$work/out.json"
+	expect_rc 0 "the file is a valid calibration" '"format": "tilt-calibration"' -- cat "$work/cal.json"
+	tc --json calibrate --method flip "$work"/set/t25_[+-][xyz].csv -o "$work/flip.json" |
+		json_check "flip at one temperature" 'd["steps"] == "flip" and len(d["temperature_points_c"]) == 1'
+	expect_rc 0 "text summary" 'residual .* mg rms' -- tc calibrate "$work"/set/t25_*.csv -o "$work/c2.json"
+
+	# The calibration makes a measurement at a known angle right.
+	tc simulate --seed 5 --pitch 10 --roll 0 --temperature 60 --samples 1000 -o "$work/m.csv"
+	tc --json replay "$work/m.csv" -c "$work/cal.json" --average 1000 |
+		json_check "calibrated pitch error below 0.2 deg" 'abs(d["pitch_error_deg"]) < 0.2 and abs(d["roll_error_deg"]) < 0.2'
+
+	calibration_set "$work/set2" adxc1500 5
+	tc --json calibrate "$work"/set2/*.csv -o "$work/cal2.json" |
+		json_check "2-axis: auto is flip" 'd["steps"].startswith("flip+temp-offset")'
+	expect_rc 1 "2-axis: no six-position" 'six-position' -- tc calibrate --method six-position "$work"/set2/*.csv -o "$work/x.json"
+
+	# --position overrides the metadata: a +x capture claimed as +x with the right label.
+	expect_rc 0 "--position per file" -- tc calibrate "$work/set/t25_+z.csv" --position level -o "$work/z.json"
+}
+
+case_calibrate_errors() {
+	calibration_set "$work/set" adxc1501 2
+	calibration_set "$work/set2" adxc1500 2
+	expect_rc 2 "missing file" 'nope\.csv' -- tc calibrate "$work/nope.csv" -o "$work/x.json"
+	expect_rc 2 "no -o" -- tc calibrate "$work/set/t25_+x.csv"
+	expect_rc 2 "bad --position" "unknown position 'up'" -- tc calibrate "$work/set/t25_+x.csv" --position up -o "$work/x.json"
+	expect_rc 2 "--position count" 'once per file' -- tc calibrate "$work/set/t25_+x.csv" "$work/set/t25_-x.csv" --position +x -o "$work/x.json"
+	expect_rc 2 "bad --method" 'method' -- tc calibrate "$work/set/t25_+x.csv" --method best -o "$work/x.json"
+	expect_rc 1 "mislabelled capture" 'not held in that position' -- tc calibrate "$work/set/t25_+x.csv" --position +y -o "$work/x.json"
+	expect_rc 1 "missing flip partner" 'needs captures at' -- tc calibrate --method flip "$work/set/t25_+x.csv" "$work/set/t25_-x.csv" -o "$work/x.json"
+	expect_rc 1 "captures of two models" 'same part' -- tc calibrate "$work/set/t25_+x.csv" "$work/set2/t25_-x.csv" -o "$work/x.json"
+	expect_rc 1 "wrong --model" "model 'adxc1501'" -- tc calibrate --model adxc1500 "$work/set/t25_+z.csv" -o "$work/x.json"
+	expect_rc 2 "unknown --model" 'unknown model' -- tc calibrate --model bogus "$work/set/t25_+z.csv" -o "$work/x.json"
+	tc simulate --pitch 3 --roll 2 --samples 100 -o "$work/nopos.csv"
+	expect_rc 1 "file without a position" 'give --position' -- tc calibrate "$work/nopos.csv" -o "$work/x.json"
+	printf '# position=+x\ntime_s,accel_x_g,accel_y_g,accel_z_g,anglvel_z_dps,temp_c\n0.0,1.0,0.0,abc,0,25\n' >"$work/bad.csv"
+	expect_rc 1 "corrupt capture" 'bad\.csv:3' -- tc calibrate "$work/bad.csv" -o "$work/x.json"
+	expect_rc 1 "too many --samples" 'holds 300 rows' -- tc calibrate --samples 5000 "$work/set/t25_+z.csv" -o "$work/x.json"
+	[ ! -e "$work/x.json" ] && ok "no calibration written on errors" || fail "a calibration was written"
+
+	# A failed calibration leaves the previous file as it was.
+	tc calibrate "$work/set/t25_+z.csv" -o "$work/keep.json" >/dev/null
+	cp "$work/keep.json" "$work/keep.orig"
+	tc calibrate "$work/set/t25_+x.csv" --position +y -o "$work/keep.json" >/dev/null 2>&1
+	cmp -s "$work/keep.json" "$work/keep.orig" && ok "previous calibration intact" || fail "previous calibration changed"
+}
+
+case_replay() {
+	calibration_set "$work/set" adxc1501 9
+	tc calibrate "$work"/set/*.csv -o "$work/cal.json" >/dev/null
+	tc simulate --seed 9 --pitch -7 --roll 4 --temperature 30 --samples 1000 -o "$work/m.csv"
+	tc replay "$work/m.csv" -c "$work/cal.json" -o "$work/r.csv"
+	expect_rc 0 "CSV header" '^time_s,pitch_deg,roll_deg,accuracy_deg,temp_c,stationary$' -- head -n 1 "$work/r.csv"
+	local rows
+	rows=$(tail -n +2 "$work/r.csv" | wc -l)
+	# Running mean of 100: the first complete at sample 100, then one row per 100.
+	[ "$rows" -eq 10 ] && ok "one row per 100 samples" || fail "$rows rows, expected 10"
+	awk -F, 'NR > 1 { if ($2 < -7.3 || $2 > -6.7 || $3 < 3.7 || $3 > 4.3 || $6 != 1 || $4 <= 0) bad = 1 } END { exit bad }' \
+		"$work/r.csv" && ok "rows near -7/4 deg, stationary, with an accuracy" || fail "rows off"
+	expect_rc 0 "every sample with --every 1" -- test "$(tc replay "$work/m.csv" --every 1 | tail -n +2 | wc -l)" -eq 901
+	expect_rc 0 "block mode" -- test "$(tc replay "$work/m.csv" --mode block --average 250 | tail -n +2 | wc -l)" -eq 4
+	tc --json replay "$work/m.csv" --average 1000 >"$work/u.json"
+	tc --json replay "$work/m.csv" -c "$work/cal.json" --average 1000 >"$work/c.json"
+	json_check "uncalibrated summary" 'd["calibration"] == "uncalibrated" and d["averaged"] == 1000' <"$work/u.json"
+	json_check "calibrated summary" 'd["calibration"].endswith("linearity") and abs(d["pitch_error_deg"]) < 0.2' <"$work/c.json"
+	expect_rc 0 "text summary" 'error' -- tc replay "$work/m.csv" -c "$work/cal.json" --summary
+	expect_rc 0 "mount matrix turns pitch into roll" -- python3 -c '
+import subprocess, json, sys
+d = json.loads(subprocess.check_output([sys.argv[1], "--json", "replay", sys.argv[2], "--mount", "0,-1,0; 1,0,0; 0,0,1", "--average", "1000"]))
+assert abs(d["roll_deg"] - -7) < 0.8 and abs(d["pitch_deg"] + 4) < 0.8, d' "$TILTCTL" "$work/m.csv"
+}
+
+case_replay_errors() {
+	calibration_set "$work/set" adxc1501 9
+	tc calibrate "$work"/set/*.csv -o "$work/cal.json" >/dev/null
+	tc simulate --seed 9 --pitch 3 --samples 200 -o "$work/m.csv"
+	expect_rc 2 "missing capture" 'nope' -- tc replay "$work/nope.csv"
+	expect_rc 1 "missing calibration" 'nope\.json' -- tc replay "$work/m.csv" -c "$work/nope.json"
+	sed 's/"version": 1/"version": 2/' "$work/cal.json" >"$work/v2.json"
+	expect_rc 1 "other version" 'version' -- tc replay "$work/m.csv" -c "$work/v2.json"
+	sed '0,/"c": /s/"c": \(-\?\)[0-9]/"c": \19/' "$work/cal.json" >"$work/crc.json"
+	cmp -s "$work/cal.json" "$work/crc.json" && fail "corruption did not change the file"
+	expect_rc 1 "corrupt calibration" 'checksum' -- tc replay "$work/m.csv" -c "$work/crc.json"
+	head -c 200 "$work/cal.json" >"$work/trunc.json"
+	expect_rc 1 "truncated calibration" 'truncated' -- tc replay "$work/m.csv" -c "$work/trunc.json"
+	: >"$work/empty.json"
+	expect_rc 1 "empty calibration" 'empty' -- tc replay "$work/m.csv" -c "$work/empty.json"
+	tc simulate --model adxc1500 --seed 9 --pitch 3 --samples 200 -o "$work/m2.csv"
+	expect_rc 1 "calibration of another model" 'wrong part' -- tc replay "$work/m2.csv" -c "$work/cal.json"
+	tc simulate --seed 10 --pitch 3 --samples 200 -o "$work/m10.csv"
+	expect_rc 1 "calibration of another part" 'wrong part' -- tc replay "$work/m10.csv" -c "$work/cal.json"
+	expect_rc 2 "bad --mode" 'mode' -- tc replay "$work/m.csv" --mode fast
+	expect_rc 2 "--average 0" 'average' -- tc replay "$work/m.csv" --average 0
+	expect_rc 2 "bad mount matrix" 'mount' -- tc replay "$work/m.csv" --mount "1,0,0; 0,1,0; 0,0,-1"
+	printf 'time_s,accel_x_g,accel_y_g,accel_z_g,anglvel_z_dps,temp_c\n0.0,0,0,1,0,25\n0.0,0,0,1,0,25\n' >"$work/dup.csv"
+	expect_rc 1 "time not rising" 'dup\.csv:3' -- tc replay "$work/dup.csv"
+	expect_rc 1 "unwritable output" -- tc replay "$work/m.csv" -o "$work/no/dir/r.csv"
+}
+
+"case_$CASE"
+if [ "$failures" -ne 0 ]; then
+	echo "$CASE: $failures check(s) failed"
+	exit 1
+fi
+echo "$CASE: all checks passed"
