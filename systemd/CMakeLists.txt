@@ -10,4 +10,6 @@ install(FILES tiltd.sysusers DESTINATION ${TILT_SYSUSERSDIR} RENAME tiltd.conf)
 install(FILES org.tiltd.Tilt1.conf DESTINATION ${CMAKE_INSTALL_DATADIR}/dbus-1/system.d)
 install(FILES org.tiltd.Tilt1.service
         DESTINATION ${CMAKE_INSTALL_DATADIR}/dbus-1/system-services)
-install(FILES tiltd.conf DESTINATION ${TILT_SYSCONFDIR}/tiltd)
+# The one settings file: daemon/tiltd.conf, next to the code that parses it and
+# checked by tests/unit/tiltd_config_test.cpp.
+install(FILES ${PROJECT_SOURCE_DIR}/daemon/tiltd.conf DESTINATION ${TILT_SYSCONFDIR}/tiltd)

@@ -194,7 +194,7 @@ void write_calibration_set(const simulate_options &o, context &ctx)
 		}
 	}
 	if (ctx.json) {
-		print_offline_json({{"directory", o.set_dir}, {"files", written}});
+		print_offline_json({{"directory", o.set_dir}, {"files", written}, {"samples", o.samples}});
 		return;
 	}
 	std::printf("wrote %zu captures of %zu samples to %s (%s, seed %llu)\n", written.size(),
@@ -224,6 +224,8 @@ void run_simulate(const simulate_options &o, context &ctx)
 		c.pose = {tilt::degrees(o.pitch), tilt::degrees(o.roll)};
 	}
 	write_capture(o, c, o.output);
+	if (ctx.json && o.output != "-")
+		print_offline_json({{"files", {o.output}}, {"samples", o.samples}});
 }
 
 } // namespace

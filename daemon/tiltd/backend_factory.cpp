@@ -71,9 +71,9 @@ tilt::dummy_config parse_spec(const std::string &spec, unsigned long seed, doubl
 	bool fixed_temperature = false;
 	c.seed = seed;
 	c.paced = true;
-	// 20 wakeups per second, like the IIO backend's batches: the daemon's cost
-	// is per wakeup, not per sample.
-	c.tick = std::chrono::milliseconds(50);
+	// One wakeup per published reading at the default 10 Hz: tiltd's cost is per
+	// wakeup (about 0.01 % of a core each here), hardly per sample.
+	c.tick = std::chrono::milliseconds(100);
 	if (rate > 0.0)
 		c.sample_rate_hz = rate;
 	std::istringstream in(spec);

@@ -308,6 +308,10 @@ void manager::lose_backend(const std::string &why, const char *state)
 
 void manager::on_reconnect()
 {
+	// Waiting for a sensor is a state, not a hang: the loop is alive, so the
+	// watchdog is fed here too. Only a running sensor that stops delivering
+	// starves it.
+	ping_watchdog(now());
 	if (!backend_) {
 		open_backend();
 	} else if (backend_->reconnect()) {

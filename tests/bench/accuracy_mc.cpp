@@ -248,7 +248,11 @@ int main(int argc, char **argv)
 			    row.article, 100.0 * static_cast<double>(p.covered) / static_cast<double>(p.count));
 	}
 	std::printf("\n'covered': share of measurements whose error is within the pipeline's live "
-		    "accuracy estimate.\n");
+		    "accuracy estimate.\n"
+		    "The article's figures are arithmetic worst cases: every Table 1 term at its limit "
+		    "with the same sign\nat once, sensitivity counted in full at any angle, 6-sigma "
+		    "noise. Here each term is drawn per part\n(Gaussian, 3 sigma = limit, truncated) and "
+		    "measured where it happens to be, so a population's\nworst case stays below them.\n");
 	std::printf("Monte Carlo time: %.1f s\n", secs);
 	return 0;
 }

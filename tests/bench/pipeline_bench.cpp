@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_samples.hpp"
+#include "tilt/dummy_backend.hpp"
 #include "tilt/pipeline.hpp"
 
 namespace {
@@ -55,6 +56,22 @@ void bm_push_and_read(benchmark::State &state)
 	state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 BENCHMARK(bm_push_and_read);
+
+// The simulated sensor itself (part model, noise, quantisation): what tiltd on the
+// dummy backend spends per sample besides the pipeline, to read its CPU share.
+void bm_dummy_sample(benchmark::State &state)
+{
+	tilt::dummy_config cfg;
+	cfg.start = {tilt::degrees(3.0), tilt::degrees(-1.0)};
+	tilt::dummy_backend sim(cfg);
+	double sink = 0.0;
+	const tilt::sample_sink take = [&sink](const tilt::sample &s) { sink += s.accel[0].value(); };
+	for (auto _ : state)
+		sim.read(take, 1);
+	benchmark::DoNotOptimize(sink);
+	state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(bm_dummy_sample);
 
 } // namespace
 

@@ -244,4 +244,67 @@ check_install() {
 		[ -f "$dest/$f" ] || { echo "missing /$f"; return 1; }
 	done
 	[ -x "$dest/usr/lib/udev/tiltd-sysfs-access" ] || { echo "helper not executable"; return 1; }
+	# One settings file: the one tiltd_config_test checks against the defaults.
+	cmp "$dest/etc/tiltd/tiltd.conf" "$src/daemon/tiltd.conf" ||
+		{ echo "/etc/tiltd/tiltd.conf is not daemon/tiltd.conf"; return 1; }
 }
+
+# The simulated part moves on signals (dummy scenario steps= and temps=, see
+# daemon/tiltd/dummy_steering.hpp): SIGUSR1 turns it to the next position,
+# SIGUSR2 moves its die temperature to the next one.
+turn_part() { kill -USR1 "$TILTD_PID"; }
+change_temperature() { kill -USR2 "$TILTD_PID"; }
+
+# wait_temperature TARGET: until the published Temperature is within 2 °C of
+# TARGET (the part's sensor has its own offset of up to 1 °C) and settled.
+wait_temperature() {
+	local i v
+	for i in $(seq 100); do
+		v=$(prop_busctl Temperature)
+		if python3 -c 'import sys; v,t=map(float,sys.argv[1:]); sys.exit(abs(v-t) > 2)' "$v" "$1"; then
+			sleep 0.3 # the mean over the last samples is at the new temperature too
+			return 0
+		fi
+		sleep 0.1
+	done
+	echo "Temperature stays at $v, not near $1"
+	return 1
+}
+
+# operator_flow TILTCTL_ARGS...: a guided tiltctl cal flow driven like an operator
+# at the bench: at each "[k/N] Turn the part ..." prompt the part is turned
+# (SIGUSR1) and Enter pressed at once, while the part still moves, so the capture
+# has to wait for it to be still; "Apply and store?" is answered y. Exit status:
+# tiltctl's; its stderr is in $work/operator.log.
+operator_flow() {
+	local fifo=$work/operator.fifo log=$work/operator.log step=1 applied=0 i pid rc
+	rm -f "$fifo" "$log"
+	mkfifo "$fifo"
+	"$TILTCTL" "$@" --bus-address="$ADDR" <"$fifo" >"$work/operator.out" 2>"$log" &
+	pid=$!
+	exec 7>"$fifo"
+	for i in $(seq 600); do
+		kill -0 "$pid" 2>/dev/null || break
+		if grep -q "^\[$step/" "$log"; then
+			turn_part
+			echo >&7
+			step=$((step + 1))
+		elif [ "$applied" -eq 0 ] && grep -q "Apply and store" "$log"; then
+			echo y >&7
+			applied=1
+		fi
+		sleep 0.1
+	done
+	exec 7>&-
+	wait "$pid"
+	rc=$?
+	cat "$log"
+	return "$rc"
+}
+
+# closer_to TRUTH BEFORE AFTER: |AFTER - TRUTH| < |BEFORE - TRUTH|
+closer_to() {
+	python3 -c 'import sys; t,b,a=map(float,sys.argv[1:]); assert abs(a-t) < abs(b-t), f"{a} is not closer to {t} than {b}"' "$@"
+}
+# less_than A B
+less_than() { python3 -c 'import sys; a,b=map(float,sys.argv[1:]); assert a < b, (a,b)' "$@"; }

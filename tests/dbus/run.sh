@@ -136,11 +136,105 @@ printf 'not a calibration' >"$work/bad.json"
 check_rc "tiltctl import of a corrupt file: exit 1 (InvalidCalibration)" 1 \
 	"$TILTCTL" import "$work/bad.json" --yes --bus-address="$ADDR"
 
-echo "== flip calibration"
-# tiltd's dummy holds one orientation per run (pitch/roll/gravity) and the
-# captures live in tiltd's memory, so a flip (±x, ±y) cannot be captured yet: it
-# needs a dummy scenario that turns the part on a schedule, or on request.
-skip "tiltctl cal flip on the dummy: no scenario item turns the simulated part during a run"
+echo "== flip calibration: tiltctl cal flip xyz, the part turned over by SIGUSR1"
+# The simulated part starts nose up 5° (angle:5, the truth the readings are
+# checked against); each SIGUSR1 turns it to the next step, 400 ms of motion.
+flip_scenario=steps=angle:5/+x/-x/+y/-y/+z/-z
+stop_tiltd
+start_tiltd "$flip_scenario" || fail "tiltd starts with steps=$flip_scenario"
+check_rc "tiltctl cal reset --factory --yes: uncalibrated to start from" 0 \
+	"$TILTCTL" cal reset --factory --yes --bus-address="$ADDR"
+sleep 1
+pitch0=$(prop_value Pitch)
+acc0=$(prop_value Accuracy)
+# (flip of one axis alone is refused by the calibration planner on a 3-axis
+# part: it wants ±1 g on every axis, so the flow flips all three.)
+check_rc "tiltctl cal flip xyz --samples 500, answered at the prompts: exit 0" 0 \
+	operator_flow cal flip xyz --samples 500
+# Enter came while the part still turned: a capture polluted by the turn would
+# read well short of ±1 g on its axis.
+check "the captures waited for the part to be still: each reads ±1 g ± 0.05 on its axis" \
+	python3 -c 'import re,sys
+t=open(sys.argv[1]).read()
+got={m[0]: tuple(map(float, m[1:])) for m in re.findall(r"captured ([+-][xyz]): .* a = \(([+-][0-9.]+), ([+-][0-9.]+), ([+-][0-9.]+)\)", t)}
+assert len(got) == 6, got
+for p, a in got.items():
+    v = a["xyz".index(p[1])]
+    assert abs(v - (1 if p[0] == "+" else -1)) < 0.05, (p, a)' "$work/operator.log"
+check "CalibrationState is flip" test "$(prop_value CalibrationState)" = flip
+check "the store file says flip" \
+	python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['steps']=='flip', d" "$STATE/calibration.json"
+turn_part # back to angle:5
+sleep 2
+pitch1=$(prop_value Pitch)
+acc1=$(prop_value Accuracy)
+check "Accuracy improved ($acc0° → $acc1°)" less_than "$acc1" "$acc0"
+check "Pitch closer to the true 5° ($pitch0° → $pitch1°)" closer_to 5 "$pitch0" "$pitch1"
+check "Pitch ≈ 5° within the flip Accuracy" near "$pitch1" 5 "$acc1"
+stop_tiltd
+start_tiltd "$flip_scenario" || fail "tiltd restarts with the same state dir"
+sleep 1
+check "after a restart: CalibrationState still flip" test "$(prop_value CalibrationState)" = flip
+check "after a restart: Pitch ≈ 5° within the flip Accuracy" near "$(prop_value Pitch)" 5 "$(prop_value Accuracy)"
+check "SIGUSR2 without temps= is logged and ignored: tiltd still serves" \
+	bash -c "kill -USR2 $TILTD_PID && sleep 0.3 && '$TILTCTL' get SensorState --bus-address='$ADDR' | grep -qx running"
+
+echo "== six-position calibration over the bus: Capture, SIGUSR1, ..., Compute, Commit"
+stop_tiltd
+start_tiltd steps=level/+x/-x/+y/-y/+z/-z || fail "tiltd starts with the six positions"
+calib() { gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 --object-path /org/tiltd/Tilt1 \
+	--timeout 60 --method "org.tiltd.Tilt1.Calibration.$1" "${@:2}"; }
+check "Reset(true): captures and the stored flip dropped, uncalibrated to start from" calib Reset true
+sleep 1
+roll0=$(prop_value Roll)
+pitch0=$(prop_value Pitch)
+acc0=$(prop_value Accuracy)
+state0=$(prop_value CalibrationState)
+for p in +x -x +y -y +z -z; do
+	turn_part
+	check "Capture \"$p\" 400 after SIGUSR1" calib Capture -- "'$p'" 400
+done
+check "Captures lists the six positions" \
+	bash -c "'$TILTCTL' --json get Captures --bus-address='$ADDR' | python3 -c 'import json,sys; c=json.load(sys.stdin)[\"Captures\"]; assert [x[0] for x in c]==[\"+x\",\"-x\",\"+y\",\"-y\",\"+z\",\"-z\"], c'"
+check "Compute \"six-position\"" calib Compute six-position
+check "Commit" calib Commit
+check "CalibrationState is six-position" test "$(prop_value CalibrationState)" = six-position
+turn_part # back to level
+sleep 2
+acc1=$(prop_value Accuracy)
+check "Accuracy improved over $state0 ($acc0° → $acc1°)" less_than "$acc1" "$acc0"
+check "level: |Roll| smaller ($roll0° → $(prop_value Roll)°)" closer_to 0 "$roll0" "$(prop_value Roll)"
+check "level: Pitch and Roll ≈ 0 within Accuracy" \
+	bash -c "python3 -c 'import sys; p,r,a=map(float,sys.argv[1:]); assert abs(p)<=a and abs(r)<=a, (p,r,a)' $(prop_value Pitch) $(prop_value Roll) $acc1"
+stop_tiltd
+start_tiltd steps=level/+x/-x/+y/-y/+z/-z || fail "tiltd restarts"
+sleep 1
+check "after a restart: CalibrationState still six-position" test "$(prop_value CalibrationState)" = six-position
+
+echo "== temperature compensation: temps=25/85/-40 stepped by SIGUSR2"
+stop_tiltd
+start_tiltd temps=25/85/-40 || fail "tiltd starts with temps=25/85/-40"
+check_rc "tiltctl cal reset --factory --yes" 0 "$TILTCTL" cal reset --factory --yes --bus-address="$ADDR"
+check "Temperature ≈ 25 °C" wait_temperature 25
+check_rc "tiltctl cal temperature at 25 °C: exit 0" 0 \
+	"$TILTCTL" cal temperature --yes --samples 500 --bus-address="$ADDR"
+change_temperature
+check "Temperature reaches 85 °C" wait_temperature 85
+check_rc "tiltctl cal temperature at 85 °C: exit 0" 0 \
+	"$TILTCTL" cal temperature --yes --samples 500 --bus-address="$ADDR"
+change_temperature
+check "Temperature reaches -40 °C" wait_temperature -40
+sleep 1
+acc0=$(prop_value Accuracy)
+check_rc "tiltctl cal temperature --finish at -40 °C: exit 0" 0 \
+	"$TILTCTL" cal temperature --finish --yes --samples 500 --bus-address="$ADDR"
+check "CalibrationState contains temp-offset ($(prop_value CalibrationState))" \
+	bash -c "'$TILTCTL' get CalibrationState --bus-address='$ADDR' | grep -q temp-offset"
+sleep 1
+acc1=$(prop_value Accuracy)
+check "Accuracy at -40 °C improved ($acc0° → $acc1°)" less_than "$acc1" "$acc0"
+check "level at -40 °C: Pitch and Roll ≈ 0 within Accuracy" \
+	bash -c "python3 -c 'import sys; p,r,a=map(float,sys.argv[1:]); assert abs(p)<=a and abs(r)<=a, (p,r,a)' $(prop_value Pitch) $(prop_value Roll) $acc1"
 
 echo "== tiltd not running"
 stop_tiltd

@@ -17,7 +17,7 @@ spi=$(spi_dev_of "$dev")
 drv=/sys/bus/spi/drivers/adxc1500
 check "bound to $drv" test -e "$drv/$spi"
 
-meminfo() { kv_get /proc/meminfo "$1:"; }
+meminfo() { local v; v=$(kv_get /proc/meminfo "$1:"); echo "${v% kB}"; }
 settle() { echo 3 >/proc/sys/vm/drop_caches; nap 0.5; }
 slab0=$(settle; meminfo Slab)
 ref_iio0=$(mod_refcnt industrialio)
@@ -62,18 +62,28 @@ for ((i = 0; i < CYCLES; i++)); do
 done
 check_eq "$CYCLES unbind/bind cycles with the buffer running ($READERS with iio_readdev)" 0 "$bad"
 
-# Module unload and reload with the buffer enabled (no reader holds the
-# module, so rmmod really removes a device whose buffer runs).
+# Module unload and reload with the buffer running. The IIO core pins the
+# module while its own trigger feeds a buffer, so rmmod is refused then; the
+# device goes away with the buffer running through unbind, then the module.
+enable_buffer
+if rmmod adxc1500 2>/dev/null; then
+	not_ok "rmmod refused while the buffer runs on the own trigger" "rmmod succeeded"
+	load_ko "$DRIVER_KO"
+	wait_for 10 iio_dev adxc1501
+else
+	ok "rmmod refused while the buffer runs on the own trigger"
+fi
 bad=0
 for ((i = 0; i < CYCLES; i++)); do
 	enable_buffer || { bad=$((bad + 1)); note "cycle $i: buffer enable failed"; }
+	echo "$spi" >"$drv/unbind"
 	rmmod adxc1500 || { bad=$((bad + 1)); note "cycle $i: rmmod failed"; break; }
 	# Its dependencies are loaded already: one exec per step.
 	insmod "$DRIVER_KO" || { bad=$((bad + 1)); note "cycle $i: insmod failed"; break; }
 	wait_for 10 iio_dev adxc1501 || { bad=$((bad + 1)); note "cycle $i: no device after insmod"; break; }
 	((i % 10 == 9)) && note "rmmod/insmod: $((i + 1)) cycles"
 done
-check_eq "$CYCLES rmmod/insmod cycles with the buffer enabled" 0 "$bad"
+check_eq "$CYCLES unbind+rmmod/insmod cycles with the buffer running" 0 "$bad"
 d=$(iio_dev adxc1501) && [ "$(rd_file "$d/buffer/enable")" = 1 ] && echo 0 >"$d/buffer/enable"
 
 check_eq "industrialio refcount back" "$ref_iio0" "$(mod_refcnt industrialio)"

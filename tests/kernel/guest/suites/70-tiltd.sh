@@ -86,6 +86,21 @@ near() { # near EXPECTED ACTUAL TOL
 }
 abs_diff() { awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; if (d < 0) d = -d; printf "%.4f", d }'; }
 
+# The live reading's time (GetSnapshot), µs: the properties hold what was last
+# published, which a still part with a deadband does not refresh.
+snap_ts() {
+	local out
+	out=$(timeout -k 2 20 "$TILTCTL" --json status --bus-address="$BUS" 2>/dev/null)
+	[[ $out =~ \"Timestamp\":([0-9]+) ]] && echo "${BASH_REMATCH[1]}"
+}
+# Age of the live reading in ms, against the guest's realtime clock.
+reading_age_ms() {
+	local ts now
+	ts=$(snap_ts) || return 1
+	now=${EPOCHREALTIME/./}
+	echo $(((now - ts) / 1000))
+}
+
 state_is() { [ "$(prop SensorState)" = "$1" ]; }
 pitch_near() { near "$1" "$(prop Pitch)" "$2"; }
 roll_near() { near "$1" "$(prop Roll)" "$2"; }
@@ -131,12 +146,12 @@ stop_tiltd() { # stop_tiltd: SIGTERM ends tiltd cleanly (status 0)
 	check_eq "tiltd exits 0 on SIGTERM" 0 "$rc"
 }
 
-# check_attitude PITCH ROLL: tiltd reports the emulator's attitude, as angles
+# check_attitude PITCH ROLL [WAIT]: tiltd reports the emulator's attitude, as angles
 # within the accuracy it claims and, since the emulator's part is ideal (no
 # offset, no gain error, no noise), within rounding of the raw values too.
-check_attitude() {
-	local p=$1 r=$2 dp dr
-	if ! poll 30 pitch_near "$p" 1 || ! poll 10 roll_near "$r" 1; then
+check_attitude() { # check_attitude PITCH ROLL [WAIT_SECONDS]
+	local p=$1 r=$2 wait=${3:-30} dp dr age
+	if ! poll "$wait" pitch_near "$p" 1 || ! poll 10 roll_near "$r" 1; then
 		props Pitch Roll SensorState
 		not_ok "Pitch/Roll follow the emulator to ${p}°/${r}°" \
 			"got Pitch=${P[Pitch]:-} Roll=${P[Roll]:-} SensorState=${P[SensorState]:-}"
@@ -151,6 +166,8 @@ check_attitude() {
 		not_ok "Accuracy is a number of degrees" "got '${P[Accuracy]}'"
 		return 1
 	fi
+	age=$(reading_age_ms)
+	check_le "live reading is fresh (age ≤ 5000 ms)" 5000 "${age:-}"
 	dp=$(abs_diff "$p" "${P[Pitch]}")
 	dr=$(abs_diff "$r" "${P[Roll]}")
 	check_le "Pitch ${P[Pitch]} within Accuracy ${P[Accuracy]} of ${p}°" \
@@ -216,14 +233,18 @@ check "tiltctl status shows Pitch +10.00° ± accuracy" \
 check "tiltctl status shows Roll -5.00°" grep -qE '^Roll: +-(4\.9[5-9]|5\.0[0-5])° ' <<<"$out"
 if poll 10 alarm_is 1; then ok "alarm on at 10° (beyond 5°)"; else not_ok "alarm on at 10° (beyond 5°)" "alarm $(emul_get alarm)"; fi
 
-lines=$(tctl watch --count 2 --timeout 20 2>&1)
-rc=$?
-check_eq "tiltctl watch sees 2 changes" 0 "$rc"
-note "watch: $(head -n 1 <<<"$lines" | cut -c1-200)"
-
+# A still, ideal part moves no property beyond the deadband: watch across a
+# change of attitude, which must be signalled.
+"$TILTCTL" watch --count 2 --timeout 30 --bus-address="$BUS" >"$WORK/watch.out" 2>&1 &
+watch_pid=$!
+nap 1
 # Inside the hysteresis band the alarm holds; below angle − hysteresis it drops.
 emul_attitude 4.5 0
 check_attitude 4.5 0
+wait "$watch_pid"
+check_eq "tiltctl watch --count 2 sees the change" 0 "$?"
+note "watch: $(head -n 1 "$WORK/watch.out" | cut -c1-200)"
+check "watch shows Pitch changing" grep -q 'Pitch=' "$WORK/watch.out"
 check_eq "alarm held at 4.5° (hysteresis 1°)" 1 "$(emul_get alarm)"
 emul_attitude 3 0
 if poll 10 alarm_is 0; then ok "alarm off at 3° (below 4°)"; else not_ok "alarm off at 3° (below 4°)" "alarm $(emul_get alarm)"; fi
@@ -233,51 +254,12 @@ if poll 15 alarm_is 1; then ok "alarm on at roll -7°"; else not_ok "alarm on at
 emul_attitude 0 0
 if poll 15 alarm_is 0; then ok "alarm off at level again"; else not_ok "alarm off at level again" "alarm $(emul_get alarm)"; fi
 
-# --- the sensor goes away and comes back ---------------------------------------
-
-# sensor_cycle HOW GONE_CMD BACK_CMD
-sensor_cycle() {
-	local how=$1 gone=$2 back=$3 t ts0 ts1
-	CTX="local/$how"
-	emul_attitude 10 0
-	poll 30 pitch_near 10 1
-	t=$SECONDS
-	eval "$gone"
-	if poll 20 state_is no-sensor; then
-		ok "SensorState no-sensor after $how ($((SECONDS - t)) s)"
-	else
-		not_ok "SensorState no-sensor after $how" "SensorState '$(prop SensorState)'"
-	fi
-	props Pitch Roll Accuracy
-	check_eq "Pitch not available without a sensor" n/a "${P[Pitch]}"
-	out=$(tctl status 2>&1)
-	check_eq "tiltctl status exit code without a sensor" 3 "$?"
-	note "alarm line without a sensor: $(emul_get alarm)"
-	check "tiltd survives the sensor loss" kill -0 "$TILTD_PID"
-
-	emul_attitude -8 3
-	t=$SECONDS
-	eval "$back"
-	if poll 30 state_is running; then
-		ok "SensorState running again ($((SECONDS - t)) s)"
-	else
-		not_ok "SensorState running again" "SensorState '$(prop SensorState)': $(tiltd_log)"
-		return
-	fi
-	# Readings again: the new part's attitude, and time moving on.
-	check_attitude -8 3
-	ts0=$(prop Timestamp)
-	nap 1
-	ts1=$(prop Timestamp)
-	check "Timestamp advances after $how" test "${ts1:-0}" -gt "${ts0:-0}"
-	if poll 15 alarm_is 1; then ok "alarm on at -8° after $how"; else not_ok "alarm on at -8° after $how" "alarm $(emul_get alarm)"; fi
-}
-sensor_cycle unbind "echo $spi >$drv/unbind" "echo $spi >$drv/bind"
-sensor_cycle detach "emul_set attach 0" "attach 1501"
-
-CTX=local
+# Leaving with the alarm asserted, the line must drop: nobody else will.
+emul_attitude 10 0
+poll 20 alarm_is 1
 stop_tiltd
 if poll 5 alarm_is 0; then ok "alarm released when tiltd exits"; else not_ok "alarm released when tiltd exits" "alarm $(emul_get alarm)"; fi
+note "phase took $((SECONDS - t0)) s"
 
 # --- the same through iiod ---------------------------------------------------------
 
@@ -305,6 +287,63 @@ fi
 stop_tiltd
 stop_pid "$IIOD_PID"
 IIOD_PID=""
+note "phase took $((SECONDS - t0)) s"
+
+
+# --- the sensor goes away and comes back ---------------------------------------
+
+# sensor_cycle HOW GONE_CMD BACK_CMD
+sensor_cycle() {
+	local how=$1 gone=$2 back=$3 t ts0 ts1
+	CTX="local/$how"
+	emul_attitude 10 0
+	poll 30 pitch_near 10 1
+	t=$SECONDS
+	eval "$gone"
+	if poll 15 state_is no-sensor; then
+		ok "SensorState no-sensor after $how ($((SECONDS - t)) s)"
+	else
+		not_ok "SensorState no-sensor after $how" "SensorState '$(prop SensorState)'"
+	fi
+	props Pitch Roll Accuracy
+	check_eq "Pitch not available without a sensor" n/a "${P[Pitch]}"
+	out=$(tctl status 2>&1)
+	check_eq "tiltctl status exit code without a sensor" 3 "$?"
+	note "alarm line without a sensor: $(emul_get alarm)"
+	check "tiltd survives the sensor loss" kill -0 "$TILTD_PID"
+
+	emul_attitude -8 3
+	t=$SECONDS
+	eval "$back"
+	if poll 20 state_is running; then
+		ok "SensorState running again ($((SECONDS - t)) s)"
+	else
+		not_ok "SensorState running again" "SensorState '$(prop SensorState)': $(tiltd_log)"
+		return
+	fi
+	# Readings again: the new part's attitude, and time moving on.
+	check_attitude -8 3 20
+	ts0=$(snap_ts)
+	nap 1
+	ts1=$(snap_ts)
+	check_ge "live Timestamp advances after $how" "$((${ts0:-0} + 1))" "${ts1:-}"
+	if poll 15 alarm_is 1; then ok "alarm on at -8° after $how"; else not_ok "alarm on at -8° after $how" "alarm $(emul_get alarm)"; fi
+}
+CTX=local
+t0=$SECONDS
+start_tiltd local2 --uri=local: --device=tilt-emul \
+	--alarm-chip=adxc150x-emul --alarm-line=tilt-alarm \
+	--alarm-angle=5 --alarm-hysteresis=1
+if poll 60 state_is running; then
+	ok "tiltd runs on the emulated part again ($((SECONDS - t0)) s)"
+	sensor_cycle unbind "echo $spi >$drv/unbind" "echo $spi >$drv/bind"
+	sensor_cycle detach "emul_set attach 0" "attach 1501"
+else
+	not_ok "tiltd runs on the emulated part again" "SensorState '$(prop SensorState)': $(tiltd_log)"
+fi
+CTX=local
+stop_tiltd
+note "phase took $((SECONDS - t0)) s"
 
 # --- teardown ------------------------------------------------------------------------
 
