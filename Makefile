@@ -50,7 +50,7 @@ test-unit: userspace
 test-dbus: userspace
 	@if [ -f tests/dbus/run.sh ]; then bash tests/dbus/run.sh $(BUILD); else echo "test-dbus: no D-Bus tests yet"; fi
 
-test-kernel: deps
+test-kernel: userspace
 	@if [ -f tests/kernel/vm/run.sh ]; then bash tests/kernel/vm/run.sh; else echo "test-kernel: no kernel tests yet"; fi
 
 lint-driver: deps

@@ -54,4 +54,37 @@ demo_offline() {
 	echo "(±: the pipeline's live worst-case accuracy estimate)"
 }
 
+# Part 2: tiltd on the simulated sensor, on a private bus, read by tiltctl.
+demo_daemon() {
+	local TILTD=$BUILD/bin/tiltd bus="unix:path=$work/bus" pid i
+	step "Start a private D-Bus and tiltd on the same simulated $MODEL with its calibration (dummy backend, demo tilt scenario)"
+	pid=$(dbus-daemon --session --address="$bus" --fork --print-pid --nopidfile)
+	cleanup_steps+=("kill $pid")
+	# tiltd takes the calibration computed offline: same simulated part (seed), so
+	# model and serial match and the store accepts it.
+	mkdir -p "$work/state"
+	cp "$work/calibration.json" "$work/state/calibration.json"
+	printf '$ tiltd --backend=dummy --dummy-scenario=demo --bus-address=%s &\n' "$bus"
+	"$TILTD" --config=/dev/null --backend=dummy --dummy-scenario=demo --dummy-seed="$SEED" \
+		--bus-address="$bus" --state-dir="$work/state" --log=stderr --publish-rate=2 \
+		--deadband=0.05 2>"$work/tiltd.log" &
+	pid=$!
+	cleanup_steps+=("kill $pid; wait $pid 2>/dev/null")
+	for i in $(seq 50); do
+		[ "$("$TILTCTL" get Averaging --bus-address="$bus" 2>/dev/null)" = 100 ] && break
+		sleep 0.2
+	done
+	run "$TILTCTL" status --bus-address="$bus"
+
+	step "Watch the readings while the simulated car parks on a 5° ramp, drives off and rolls to -3° (12 s)"
+	run "$TILTCTL" watch --bus-address="$bus" --timeout 13 || true
+
+	step "One consistent snapshot, for scripts"
+	run "$TILTCTL" --json status --bus-address="$bus"
+	echo
+	echo "tiltd's log:"
+	sed 's/^/  /' "$work/tiltd.log"
+}
+
 demo_offline
+demo_daemon

@@ -12,6 +12,8 @@ PKGS=(
 	libgpiod-dev gpiod
 	libsystemd-dev
 	nlohmann-json3-dev libcli11-dev libinih-dev zlib1g-dev
+	# scripts: JSON checks in tests and the demo
+	python3
 	# unit tests and benchmarks
 	libgtest-dev libgmock-dev libbenchmark-dev valgrind
 	# D-Bus integration tests: a private bus, real clients

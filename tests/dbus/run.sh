@@ -203,7 +203,11 @@ turn_part # back to level
 sleep 2
 acc1=$(prop_value Accuracy)
 check "Accuracy improved over $state0 ($acc0° → $acc1°)" less_than "$acc1" "$acc0"
-check "level: |Roll| smaller ($roll0° → $(prop_value Roll)°)" closer_to 0 "$roll0" "$(prop_value Roll)"
+pitch1=$(prop_value Pitch)
+roll1=$(prop_value Roll)
+check "level: the tilt error √(Pitch²+Roll²) shrank (($pitch0°, $roll0°) → ($pitch1°, $roll1°))" \
+	python3 -c 'import sys, math; p0,r0,p1,r1=map(float,sys.argv[1:]); assert math.hypot(p1,r1) < math.hypot(p0,r0)' \
+	"$pitch0" "$roll0" "$pitch1" "$roll1"
 check "level: Pitch and Roll ≈ 0 within Accuracy" \
 	bash -c "python3 -c 'import sys; p,r,a=map(float,sys.argv[1:]); assert abs(p)<=a and abs(r)<=a, (p,r,a)' $(prop_value Pitch) $(prop_value Roll) $acc1"
 stop_tiltd
