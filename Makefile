@@ -3,7 +3,8 @@
 #
 #   make deps         install the Debian packages the project needs (idempotent)
 #   make              build userspace into build/bin/ and the driver module
-#   make test         every test: unit, D-Bus integration, driver in QEMU (6.1, 6.12)
+#   make test         every test: unit, D-Bus integration, driver lint, driver in QEMU (6.1, 6.12)
+#   make lint-driver  checkpatch --strict, W=1, sparse on 6.1 and 6.12; dt-schema checks
 #   make test-unit    GoogleTest suites through CTest
 #   make test-kernel  the driver's tests inside real kernels under QEMU
 #   make demo         the main job, on the simulated sensor
@@ -41,6 +42,7 @@ test: deps
 	@start=$$(date +%s); \
 	$(MAKE) --no-print-directory test-unit && \
 	$(MAKE) --no-print-directory test-dbus && \
+	$(MAKE) --no-print-directory lint-driver && \
 	$(MAKE) --no-print-directory test-kernel; rc=$$?; \
 	echo "make test: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
 
@@ -53,8 +55,11 @@ test-dbus: userspace
 test-kernel: userspace
 	@if [ -f tests/kernel/vm/run.sh ]; then bash tests/kernel/vm/run.sh; else echo "test-kernel: no kernel tests yet"; fi
 
+# checkpatch --strict, W=1 and sparse against 6.1 and 6.12; the DT binding and overlay.
 lint-driver: deps
-	$(MAKE) -C driver lint
+	bash scripts/kernels.sh headers >/dev/null
+	$(MAKE) -C driver lint dt-check
+	$(MAKE) -C tests/kernel/emulator lint CHECKPATCH=/var/tmp/tilt-checkpatch/scripts/checkpatch.pl
 
 demo: userspace
 	@bash scripts/demo.sh $(BUILD)
