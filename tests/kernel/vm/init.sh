@@ -22,7 +22,6 @@ done
 
 P9=trans=virtio,version=9p2000.L,msize=262144
 mount -t 9p -o "$P9,ro" hostroot /newroot || fail "mount of the host root"
-mount -t 9p -o "$P9,rw" results "/newroot$TILT_RESULTS" || fail "mount of the results share"
 mount -t proc proc /newroot/proc
 mount -t sysfs sysfs /newroot/sys
 mount -t devtmpfs devtmpfs /newroot/dev
@@ -35,6 +34,15 @@ mount -t debugfs debugfs /newroot/sys/kernel/debug
 mount -t tmpfs -o mode=1777 tmpfs /newroot/tmp
 mount -t tmpfs -o mode=0755 tmpfs /newroot/run
 [ -d /newroot/dev/shm ] && mount -t tmpfs tmpfs /newroot/dev/shm
+# A checkout under /tmp or /run (CI clones anywhere) is hidden by the tmpfs
+# above: run.sh shares it on its own and it goes back at the same path.
+case "$TILT_ROOT" in
+/tmp/* | /run/*)
+	mkdir -p "/newroot$TILT_ROOT"
+	mount -t 9p -o "$P9,ro" checkout "/newroot$TILT_ROOT" || fail "mount of the checkout"
+	;;
+esac
+mount -t 9p -o "$P9,rw" results "/newroot$TILT_RESULTS" || fail "mount of the results share"
 
 chroot /newroot /usr/bin/env -i \
 	PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \

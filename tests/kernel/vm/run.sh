@@ -142,6 +142,7 @@ boot() { # boot <tag>
 		-kernel "$vmlinuz" -initrd "$out/initrd.gz" \
 		-append "console=ttyS0 quiet loglevel=5 panic=-1 watchdog_thresh=60" \
 		-virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
+		-virtfs "local,path=$ROOT,mount_tag=checkout,security_model=none,readonly=on,multidevs=remap" \
 		-virtfs "local,path=$out/results,mount_tag=results,security_model=none" \
 		</dev/null >"$out/console.log" 2>&1
 	echo $? >"$out/qemu.rc"
