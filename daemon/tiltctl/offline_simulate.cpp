@@ -39,6 +39,7 @@ struct simulate_options {
 	std::string set_dir;
 	std::string set_temperatures = "25,85,-40";
 	std::string set_angles = "-30,-20,-10,10,20,30";
+	std::string set_roll_angles = "-30,-20,-10,10,20,30";
 	CLI::Option *pitch_opt = nullptr;
 	CLI::Option *roll_opt = nullptr;
 };
@@ -85,12 +86,16 @@ tilt::capture_metadata make_metadata(const simulate_options &o, const capture_sp
 		meta.position = tilt::to_string(*c.where);
 		if (c.where->where == tilt::position::kind::angle)
 			pose = {c.where->angle, tilt::degrees(0.0)};
+		else if (c.where->where == tilt::position::kind::roll)
+			pose = {tilt::degrees(0.0), c.where->angle};
 	} else if (c.pose.roll.value() == 0.0) {
-		// A pure pitch is also a known calibration position.
+		// A pure pitch (or, below, a pure roll) is also a known calibration position.
 		meta.position = tilt::to_string(tilt::position{tilt::position::kind::angle, c.pose.pitch});
+	} else if (c.pose.pitch.value() == 0.0 && std::fabs(c.pose.roll.value()) <= 90.0) {
+		meta.position = tilt::to_string(tilt::position{tilt::position::kind::roll, c.pose.roll});
 	}
 	meta.extra.emplace_back("temperature_c", format_number(c.temperature));
-	if (!c.where || c.where->where == tilt::position::kind::angle) {
+	if (!c.where || c.where->tilted()) {
 		meta.extra.emplace_back("pitch_deg", format_number(pose.pitch.value()));
 		meta.extra.emplace_back("roll_deg", format_number(pose.roll.value()));
 	}
@@ -147,15 +152,17 @@ tilt::position position_arg(const std::string &text)
 std::string file_name(double temperature, const tilt::position &p)
 {
 	std::string pos = tilt::to_string(p);
-	if (p.where == tilt::position::kind::angle) {
+	if (p.tilted()) {
 		const double a = p.angle.value();
-		pos = std::string("angle") + (a < 0 ? "" : "+") + format_number(a);
+		pos = std::string(p.where == tilt::position::kind::roll ? "roll" : "angle") +
+		      (a < 0 ? "" : "+") + format_number(a);
 	}
 	return "t" + format_number(temperature) + "_" + pos + ".csv";
 }
 
 // ±1 g on every axis (for a 3-axis part that is the six positions) at every
-// temperature, and the angle captures for the linearity fit at the first one.
+// temperature, and at the first one the captures for the linearity fit: tilted
+// about y (angle:, x's nonlinearity) and about x (roll:, y's); z's comes from both.
 void write_calibration_set(const simulate_options &o, context &ctx)
 {
 	const auto temps = parse_number_list(o.set_temperatures, "--temperatures");
@@ -165,6 +172,11 @@ void write_calibration_set(const simulate_options &o, context &ctx)
 						 : parse_number_list(o.set_angles, "--angles");
 	for (double a : angles)
 		require_range("--angles", a, -89.0, 89.0);
+	const auto rolls = o.set_roll_angles.empty()
+				   ? std::vector<double>{}
+				   : parse_number_list(o.set_roll_angles, "--roll-angles");
+	for (double a : rolls)
+		require_range("--roll-angles", a, -89.0, 89.0);
 
 	const unsigned axes = axes_of_model(o.model);
 	using k = tilt::position::kind;
@@ -184,9 +196,12 @@ void write_calibration_set(const simulate_options &o, context &ctx)
 	std::vector<std::string> written;
 	for (std::size_t i = 0; i < temps.size(); ++i) {
 		std::vector<tilt::position> here = flips;
-		if (i == 0)
+		if (i == 0) {
 			for (double a : angles)
 				here.push_back({k::angle, tilt::degrees(a)});
+			for (double a : rolls)
+				here.push_back({k::roll, tilt::degrees(a)});
+		}
 		for (const auto &p : here) {
 			const auto path = (std::filesystem::path(o.set_dir) / file_name(temps[i], p)).string();
 			write_capture(o, {p, {}, temps[i]}, path);
@@ -242,7 +257,8 @@ void add_simulate_command(CLI::App &app, context &ctx)
 	cmd->add_option("--seed", o->seed, "Which part of the population (and its noise)")
 		->capture_default_str();
 	cmd->add_option("--position", o->position,
-			"level, +x, -x, +y, -y, +z, -z or angle:DEG (nose up about y)");
+			"level, +x, -x, +y, -y, +z, -z, angle:DEG (nose up about y; also "
+			"pitch:DEG) or roll:DEG (left side up about x)");
 	o->pitch_opt = cmd->add_option("--pitch", o->pitch, "Pitch in degrees (instead of --position)");
 	o->roll_opt = cmd->add_option("--roll", o->roll, "Roll in degrees (instead of --position)");
 	cmd->add_option("--temperature", o->temperature, "Die temperature, -40..105 °C")
@@ -257,13 +273,18 @@ void add_simulate_command(CLI::App &app, context &ctx)
 	cmd->add_option("-o,--output", o->output, "CSV file to write, - for stdout");
 	cmd->add_option("--calibration-set", o->set_dir,
 			"Write the calibration captures into this directory: ±1 g per axis "
-			"at every --temperatures point, --angles captures at the first");
+			"at every --temperatures point, --angles and --roll-angles captures "
+			"at the first");
 	cmd->add_option("--temperatures", o->set_temperatures,
 			"Temperature points of --calibration-set, °C, first = reference")
 		->capture_default_str();
 	cmd->add_option("--angles", o->set_angles,
-			"Angle captures (degrees nose up) of --calibration-set for the "
-			"linearity fit; empty for none")
+			"Angle captures (degrees nose up, about y) of --calibration-set for "
+			"the linearity fit of x; empty for none")
+		->capture_default_str();
+	cmd->add_option("--roll-angles", o->set_roll_angles,
+			"Roll captures (degrees left side up, about x) of --calibration-set "
+			"for the linearity fit of y; empty for none")
 		->capture_default_str();
 	cmd->callback([o, &ctx] { run_simulate(*o, ctx); });
 }

@@ -116,6 +116,68 @@ int append_dict_string(sd_bus_message *m, const char *key, const std::string &v)
 	return append_entry(m, key, "s", v.c_str());
 }
 
+namespace {
+
+int append_main_property(sd_bus_message *msg, const manager &m, std::uint32_t bit)
+{
+	const reading_values &v = m.published();
+	switch (bit) {
+	case prop_pitch:
+		return append_dict_double(msg, "Pitch", v.pitch);
+	case prop_roll:
+		return append_dict_double(msg, "Roll", v.roll);
+	case prop_accuracy:
+		return append_dict_double(msg, "Accuracy", v.accuracy);
+	case prop_temperature:
+		return append_dict_double(msg, "Temperature", v.temperature);
+	case prop_yaw_rate:
+		return append_dict_double(msg, "YawRate", v.yaw_rate);
+	case prop_stationary:
+		return append_dict_bool(msg, "Stationary", v.stationary);
+	case prop_calibration_state:
+		return append_dict_string(msg, "CalibrationState", m.calibration_state());
+	case prop_sample_rate:
+		return append_dict_double(msg, "SampleRate", m.sample_rate());
+	case prop_averaging:
+		return append_dict_uint(msg, "Averaging", v.averaging);
+	case prop_sensor_state:
+		return append_dict_string(msg, "SensorState", m.sensor_state());
+	case prop_timestamp:
+		return append_dict_uint64(msg, "Timestamp", v.timestamp);
+	case prop_sensor:
+		return append_dict_string(msg, "Sensor", m.sensor_description());
+	default:
+		return 0;
+	}
+}
+
+} // namespace
+
+int emit_main_properties_changed(const manager &m, std::uint32_t props)
+{
+	props &= main_interface_props;
+	if (props == 0)
+		return 0;
+	sd_bus_message *raw = nullptr;
+	int r = sd_bus_message_new_signal(m.bus(), &raw, object_path,
+					  "org.freedesktop.DBus.Properties", "PropertiesChanged");
+	if (r < 0)
+		return r;
+	message_ptr msg(raw);
+	if ((r = sd_bus_message_append_basic(raw, 's', main_interface)) < 0 ||
+	    (r = sd_bus_message_open_container(raw, 'a', "{sv}")) < 0)
+		return r;
+	// The bits in the order of property_names(): the vtable's order.
+	for (std::uint32_t bit = prop_pitch; bit <= prop_sensor; bit <<= 1)
+		if ((props & bit) && (r = append_main_property(raw, m, bit)) < 0)
+			return r;
+	if ((r = sd_bus_message_close_container(raw)) < 0 ||
+	    (r = sd_bus_message_open_container(raw, 'a', "s")) < 0 ||
+	    (r = sd_bus_message_close_container(raw)) < 0)
+		return r;
+	return sd_bus_send(m.bus(), raw, nullptr);
+}
+
 void add_bus_objects(manager &m, std::vector<slot_ptr> &slots)
 {
 	sd_bus_slot *slot = nullptr;

@@ -19,6 +19,13 @@ class manager;
 void add_bus_objects(manager &m, std::vector<slot_ptr> &slots);
 void add_calibration_object(manager &m, std::vector<slot_ptr> &slots);
 
+// PropertiesChanged of org.tiltd.Tilt1 for the properties in `props` (property
+// bits), with the values the getters give. The same signal as
+// sd_bus_emit_properties_changed_strv() at a fraction of its cost: that one
+// looks every property up in the object tree and calls its getter, and the
+// reading goes out 10 times a second.
+int emit_main_properties_changed(const manager &m, std::uint32_t props);
+
 // Capture's reply body: a{sv} Position, Samples, Temperature, AccelX/Y/Z, NoiseRms.
 int build_capture_result(sd_bus_message *m, const std::string &position,
 			 const tilt::capture_result &r, double noise_mg);

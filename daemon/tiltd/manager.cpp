@@ -23,7 +23,8 @@ namespace tiltd {
 namespace {
 
 // At most this many samples per wakeup: a replay or a backlog after a stall
-// cannot starve the bus. At 1 kHz a wakeup normally carries ~50.
+// cannot starve the bus. At 1 kHz a wakeup normally carries 100 samples (the
+// dummy) or ~50 (the IIO backend's default watermark).
 constexpr std::size_t max_batch = 4096;
 constexpr auto reconnect_interval = std::chrono::seconds(1);
 constexpr auto progress_interval = std::chrono::milliseconds(100);
@@ -481,7 +482,11 @@ void manager::on_emit()
 		if (r < 0)
 			log_warning("Failed to emit PropertiesChanged: " + errno_text(r) + ", ignoring");
 	};
-	emit(main_interface, main_interface_props);
+	if (props & main_interface_props) {
+		const int r = emit_main_properties_changed(*this, props);
+		if (r < 0)
+			log_warning("Failed to emit PropertiesChanged: " + errno_text(r) + ", ignoring");
+	}
 	emit(calibration_interface, calibration_interface_props);
 }
 

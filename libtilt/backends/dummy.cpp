@@ -55,10 +55,15 @@ std::vector<scenario_segment> demo_scenario()
 }
 
 dummy_backend::dummy_backend(dummy_config cfg)
-	: cfg_(std::move(cfg)), part_(draw_part(cfg_.errors, cfg_.seed, cfg_.accel_axes)),
+	: cfg_(std::move(cfg)),
+	  part_(cfg_.custom_part ? *cfg_.custom_part
+				 : draw_part(cfg_.errors, cfg_.seed, cfg_.accel_axes)),
 	  // A stream of its own, so the noise does not shift when the draw changes.
-	  rng_(cfg_.seed ^ 0x6a09e667f3bcc909ull), period_ns_(0.0)
+	  rng_(cfg_.noise_seed ? *cfg_.noise_seed : cfg_.seed ^ 0x6a09e667f3bcc909ull),
+	  period_ns_(0.0)
 {
+	if (cfg_.custom_part)
+		cfg_.accel_axes = part_.accel_axes;
 	if (!(cfg_.sample_rate_hz > 0.0) || !std::isfinite(cfg_.sample_rate_hz))
 		throw backend_error("simulated sensor: sample rate must be > 0 Hz");
 	if (cfg_.accel_axes != 2 && cfg_.accel_axes != 3)
@@ -328,7 +333,7 @@ read_status dummy_backend::read(const sample_sink &sink, std::size_t max_samples
 		if (!offsets_cached_ || std::abs((temp - offsets_temperature_).value()) >= 0.01 ||
 		    t - offsets_time_ >= 1s) {
 			for (std::size_t i = 0; i < 3; ++i)
-				offsets_[i] = part_.offset(i, temp, t);
+				offsets_[i] = part_.offset(i, temp, cfg_.age + t);
 			offsets_temperature_ = temp;
 			offsets_time_ = t;
 			offsets_cached_ = true;

@@ -25,25 +25,30 @@ milli_g offset_variation_at(const calibration &cal, celsius t, const accuracy_mo
 	const double other = total - temp_share;
 	const double span = model.drift_distance.value() > 0.0 ? model.drift_distance.value() : 1.0;
 
-	std::vector<double> pts;
-	for (auto p : cal.temperature_points)
-		pts.push_back(p.value());
-	if (pts.empty())
-		pts.push_back(cal.reference_temperature.value());
-	const double lo = *std::min_element(pts.begin(), pts.end());
-	const double hi = *std::max_element(pts.begin(), pts.end());
+	// No copy of the points: this runs with every reading (10 Hz in tiltd).
+	const std::vector<celsius> &points = cal.temperature_points;
+	const std::size_t count = points.empty() ? 1 : points.size();
+	auto point = [&](std::size_t i) {
+		return points.empty() ? cal.reference_temperature.value() : points[i].value();
+	};
+	double lo = point(0);
+	double hi = lo;
+	for (std::size_t i = 1; i < count; ++i) {
+		lo = std::min(lo, point(i));
+		hi = std::max(hi, point(i));
+	}
 	const double tv = t.value();
 
 	double f;
-	if (!(cal.steps & step_temp_offset) || pts.size() < 2) {
-		double d = std::fabs(tv - pts[0]);
-		for (double p : pts)
-			d = std::min(d, std::fabs(tv - p));
+	if (!(cal.steps & step_temp_offset) || count < 2) {
+		double d = std::fabs(tv - point(0));
+		for (std::size_t i = 0; i < count; ++i)
+			d = std::min(d, std::fabs(tv - point(i)));
 		f = std::min(1.0, d / span);
 	} else {
 		const double outside = tv < lo ? lo - tv : (tv > hi ? tv - hi : 0.0);
 		f = std::min(1.0, outside / span);
-		if (pts.size() == 2)
+		if (count == 2)
 			f = std::max(model.two_point_fraction, f);
 	}
 	return milli_g(other + temp_share * f);

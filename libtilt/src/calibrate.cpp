@@ -284,7 +284,7 @@ void calibrate_reference(calibration_method method, const point_view &ref, unsig
 	std::vector<orientation_mean> obs;
 	for (std::size_t i = 0; i < ref.positions().size(); ++i) {
 		const auto &p = ref.positions()[i];
-		if (p.where == kind::angle)
+		if (p.tilted())
 			continue; // nonlinearity is fitted separately, after W
 		const auto &m = ref.mean_at(i);
 		obs.push_back({{g_force(m[0]), g_force(m[1]), g_force(m[2])}, p.expected()});
@@ -317,7 +317,7 @@ point_coefficients coefficients_at(const point_view &p, const calibration &ref, 
 	point_coefficients pc;
 	bool any_plain = false;
 	for (const auto &q : p.positions())
-		any_plain = any_plain || q.where != kind::angle;
+		any_plain = any_plain || !q.tilted();
 	for (unsigned i = 0; i < n; ++i) {
 		const double g = ref.axis[i].gain.c;
 		if (has_pair(p, i)) {
@@ -333,7 +333,7 @@ point_coefficients coefficients_at(const point_view &p, const calibration &ref, 
 		std::size_t k = 0;
 		for (std::size_t j = 0; j < p.positions().size(); ++j) {
 			const auto &pos = p.positions()[j];
-			if (any_plain && pos.where == kind::angle)
+			if (any_plain && pos.tilted())
 				continue;
 			const auto e = pos.expected();
 			double u = 0.0;
@@ -388,13 +388,40 @@ void fit_linearity_axes(const std::vector<capture_result> &captures, unsigned n,
 	bool any = false;
 	const calibration base = cal;
 	for (unsigned i = 0; i < n; ++i) {
-		std::vector<linearity_point> pts;
+		// The polynomial is fitted over the range the angle captures span on this
+		// axis (with the 0 g points inside it), not out to the ±1 g flips: a cubic
+		// cannot follow a nonlinearity that bends back to 0 at ±1 g (an even
+		// u²(1 − u²) shape), and a fit through ±1 g would then leave most of it
+		// where the part is used, within the tilt range. Outside that range the
+		// correction is extrapolated. Otherwise the span is 0 and all points are
+		// fitted (which the fit refuses without an angle on this axis).
+		// Only where the angles reach both signs: a one-sided span (z, which
+		// reads cos θ) would be extrapolated to the other side.
+		double lo = 0.0;
+		double hi = 0.0;
+		for (const auto &c : captures)
+			if (c.where.tilted()) {
+				lo = std::min(lo, c.where.expected()[i].value());
+				hi = std::max(hi, c.where.expected()[i].value());
+			}
+		const double span = lo < -0.05 && hi > 0.05 ? std::max(-lo, hi) : 0.0;
+		std::vector<linearity_point> all;
+		std::vector<linearity_point> in_range;
 		for (const auto &c : captures) {
 			const auto a = base.apply(c.mean, c.temperature);
-			pts.push_back({a[i], c.where.expected()[i]});
+			const linearity_point p{a[i], c.where.expected()[i]};
+			all.push_back(p);
+			if (std::fabs(p.expected.value()) <= span + 1e-9)
+				in_range.push_back(p);
 		}
 		try {
-			store_linearity(fit_linearity(pts), static_cast<axis>(i), cal);
+			linearity_fit fit;
+			try {
+				fit = fit_linearity(in_range);
+			} catch (const calibration_error &) {
+				fit = fit_linearity(all);
+			}
+			store_linearity(fit, static_cast<axis>(i), cal);
 			any = true;
 		} catch (const calibration_error &e) {
 			why += std::string(why.empty() ? "" : "; ") + "axis " + axis_name[i] + ": " +
@@ -440,7 +467,7 @@ calibration calibrate(const std::vector<capture_result> &captures, const calibra
 	if (points.size() >= 2)
 		compensate_temperature(points, ref, n, cal);
 	if (std::any_of(captures.begin(), captures.end(),
-			[](const capture_result &c) { return c.where.where == kind::angle; }))
+			[](const capture_result &c) { return c.where.tilted(); }))
 		fit_linearity_axes(captures, n, cal);
 
 	cal.residual_rms = capture_residual_rms(cal, captures);

@@ -27,9 +27,12 @@ std::array<g_force, 3> position::expected() const
 	case k::y_down:
 		return {g_force(0), g_force(-1), g_force(0)};
 	case k::angle:
+	case k::roll:
 		break;
 	}
 	const double t = to_rad(angle).value();
+	if (where == k::roll)
+		return {g_force(0), g_force(std::sin(t)), g_force(std::cos(t))};
 	return {g_force(std::sin(t)), g_force(0), g_force(std::cos(t))};
 }
 
@@ -51,28 +54,36 @@ position parse_position(std::string_view text)
 	for (const auto &n : names)
 		if (text == n.name)
 			return {n.where, degrees(0)};
-	constexpr std::string_view prefix = "angle:";
-	if (text.starts_with(prefix)) {
-		const auto num = text.substr(prefix.size());
+	constexpr struct {
+		std::string_view prefix;
+		position::kind where;
+	} tilts[] = {{"angle:", position::kind::angle},
+		     {"pitch:", position::kind::angle},
+		     {"roll:", position::kind::roll}};
+	for (const auto &form : tilts) {
+		if (!text.starts_with(form.prefix))
+			continue;
+		const auto num = text.substr(form.prefix.size());
 		double v = 0.0;
 		const auto [end, ec] = std::from_chars(num.data(), num.data() + num.size(), v);
 		if (ec == std::errc() && end == num.data() + num.size() && !num.empty() &&
 		    v >= -90.0 && v <= 90.0)
-			return {position::kind::angle, degrees(v)};
+			return {form.where, degrees(v)};
 	}
 	throw calibration_error("unknown position '" + std::string(text) +
-				"' (use level, +x, -x, +y, -y, +z, -z or angle:DEG with DEG in "
-				"-90..90)");
+				"' (use level, +x, -x, +y, -y, +z, -z, angle:DEG (or pitch:DEG) "
+				"or roll:DEG with DEG in -90..90)");
 }
 
 std::string to_string(const position &p)
 {
 	for (const auto &n : names)
-		if (p.where == n.where && p.where != position::kind::angle)
+		if (p.where == n.where && !p.tilted())
 			return n.name;
 	char buf[64];
 	const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, p.angle.value());
-	return "angle:" + std::string(buf, ec == std::errc() ? end : buf);
+	return (p.where == position::kind::roll ? "roll:" : "angle:") +
+	       std::string(buf, ec == std::errc() ? end : buf);
 }
 
 orientation_capture::orientation_capture(position where, const capture_config &cfg)

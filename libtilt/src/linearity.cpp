@@ -25,7 +25,8 @@ linearity_fit fit_linearity(std::span<const linearity_point> points)
 	}
 	if (distinct.size() < 4 || !has_angle)
 		throw calibration_error("linearity fit needs captures at 4 or more different "
-					"angles, at least one between 3° and 72° (e.g. angle:30); "
+					"angles, at least one between 3° and 72° (e.g. angle:30 for x, "
+					"roll:30 for y); "
 					"have " + std::to_string(distinct.size()) + " distinct");
 
 	detail::least_squares<4> ls;

@@ -186,6 +186,46 @@ part draw_part(const error_model &m, std::uint64_t seed, unsigned accel_axes)
 	return p;
 }
 
+part make_corner_part(const error_model &m, const std::array<int, 3> &sign, unsigned accel_axes)
+{
+	part p;
+	p.accel_axes = accel_axes == 2 ? 2 : 3;
+	p.model = p.accel_axes == 2 ? "adxc1500" : "adxc1501";
+	p.serial = "sim-corner";
+	for (const int si : sign)
+		p.serial += si > 0 ? "+" : (si < 0 ? "-" : "0");
+	const double dt_max = error_model::t_max.value() - error_model::t_ref.value();
+	for (std::size_t i = 0; i < 3; ++i) {
+		const double sg = sign[i] > 0 ? 1.0 : (sign[i] < 0 ? -1.0 : 0.0);
+		auto &ax = p.axis[i];
+		const double variation = to_g(m.offset_variation).value();
+		ax.gain = 1.0 + sg * m.sensitivity;
+		ax.offset = sg * to_g(m.initial_offset).value();
+		ax.variation = sg != 0.0 ? variation : 0.0;
+		// |dT| is largest at t_max (80 °C against 65 °C at t_min): a pure
+		// curvature peaks there.
+		ax.temperature = quadratic{sg * m.temperature_share * variation / (dt_max * dt_max), 0.0, 0.0};
+		// One term, w·(sin(−π/2 + π·age/ageing_time) + 1) = w·(1 − cos(π·age/T)):
+		// 0 when new, 2w at the end of the ageing time, flat in temperature.
+		ax.drift_weight = {sg * (1.0 - m.temperature_share) * variation / 2.0, 0.0, 0.0};
+		ax.drift_omega = {};
+		ax.drift_phase = {-std::numbers::pi / 2.0, 0.0, 0.0};
+		ax.drift_ageing = {std::numbers::pi, 0.0, 0.0};
+		ax.nl_even = sg * to_g(m.nonlinearity).value();
+		ax.nl_odd = 0.0;
+	}
+	p.cross_axis = identity3;
+	p.gyro_gain = 1.0;
+	p.gyro_bias = deg_per_s(0.0);
+	p.temperature_offset = celsius(0.0);
+	p.noise_rms = milli_g(0.0);
+	p.gyro_noise_rms = deg_per_s(0.0);
+	p.temperature_noise_rms = celsius(0.0);
+	p.ageing_time = m.ageing_time;
+	p.quantize = m.quantize;
+	return p;
+}
+
 g_force part::temperature_offset_of(std::size_t i, celsius temperature) const
 {
 	return g_force(axis[i].temperature(temperature.value() - error_model::t_ref.value()));

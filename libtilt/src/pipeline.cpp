@@ -16,10 +16,17 @@ pipeline::pipeline(const pipeline_config &cfg, const calibration &cal)
 	cfg_.average_n = window_.capacity();
 }
 
-void pipeline::refresh_coefficients(double t)
+const pipeline::coefficients &pipeline::coefficients_now() const
+{
+	if (!coef_.valid || std::fabs(temperature_ - coef_.temperature) > cfg_.coefficient_step.value())
+		refresh_coefficients(temperature_);
+	return coef_;
+}
+
+void pipeline::refresh_coefficients(double t) const
 {
 	// calibration::apply() as an affine map at this temperature: the quadratics
-	// and the division by the gain run once per 0.05 °C, not once per sample.
+	// and the division by the gain run once per reading at most, never per sample.
 	const double dt = t - cal_.reference_temperature.value();
 	const unsigned n = std::min(cal_.accel_axes, 3u);
 	std::array<double, 3> off{};
@@ -28,20 +35,21 @@ void pipeline::refresh_coefficients(double t)
 		off[j] = cal_.axis[j].offset(dt);
 		inv_gain[j] = 1.0 / cal_.axis[j].gain(dt);
 	}
+	coefficients &c = coef_;
 	for (unsigned i = 0; i < 3; ++i) {
 		double ti = 0.0;
 		for (unsigned j = 0; j < 3; ++j) {
-			m_[i][j] = i < n && j < n ? cal_.cross_axis[i][j] * inv_gain[j] : 0.0;
-			ti -= m_[i][j] * off[j];
+			c.m[i][j] = i < n && j < n ? cal_.cross_axis[i][j] * inv_gain[j] : 0.0;
+			ti -= c.m[i][j] * off[j];
 		}
-		t_[i] = ti;
-		k2_[i] = i < n ? cal_.axis[i].k2 : 0.0;
-		k3_[i] = i < n ? cal_.axis[i].k3 : 0.0;
+		c.t[i] = ti;
+		c.k2[i] = i < n ? cal_.axis[i].k2 : 0.0;
+		c.k3[i] = i < n ? cal_.axis[i].k3 : 0.0;
 	}
-	linear_only_ = std::all_of(k2_.begin(), k2_.end(), [](double k) { return k == 0.0; }) &&
-		       std::all_of(k3_.begin(), k3_.end(), [](double k) { return k == 0.0; });
-	cached_t_ = t;
-	cached_ = true;
+	c.linear_only = std::all_of(c.k2.begin(), c.k2.end(), [](double k) { return k == 0.0; }) &&
+			std::all_of(c.k3.begin(), c.k3.end(), [](double k) { return k == 0.0; });
+	c.temperature = t;
+	c.valid = true;
 }
 
 void pipeline::restart_mean()
@@ -52,10 +60,6 @@ void pipeline::restart_mean()
 
 bool pipeline::push(const sample &s)
 {
-	const double temp = s.temperature.value();
-	if (!cached_ || std::fabs(temp - cached_t_) > cfg_.coefficient_step.value())
-		refresh_coefficients(temp);
-
 	// Both transitions restart the mean: a resting mean never holds a sample
 	// from the motion before it, a moving one none from the rest.
 	detector_.push(s);
@@ -63,7 +67,7 @@ bool pipeline::push(const sample &s)
 		restart_mean();
 
 	time_ = s.time;
-	temperature_ = temp;
+	temperature_ = s.temperature.value();
 	yaw_rate_ = s.yaw_rate.value();
 	axes_ = s.accel_axes;
 	++samples_;
@@ -80,12 +84,13 @@ bool pipeline::push(const sample &s)
 
 std::array<double, 3> pipeline::correct(const std::array<double, 3> &raw) const
 {
+	const coefficients &c = coefficients_now();
 	std::array<double, 3> a;
 	for (std::size_t i = 0; i < 3; ++i)
-		a[i] = m_[i][0] * raw[0] + m_[i][1] * raw[1] + m_[i][2] * raw[2] + t_[i];
-	if (!linear_only_)
+		a[i] = c.m[i][0] * raw[0] + c.m[i][1] * raw[1] + c.m[i][2] * raw[2] + c.t[i];
+	if (!c.linear_only)
 		for (std::size_t i = 0; i < 3; ++i)
-			a[i] -= (k2_[i] + k3_[i] * a[i]) * a[i] * a[i];
+			a[i] -= (c.k2[i] + c.k3[i] * a[i]) * a[i] * a[i];
 	return a;
 }
 
@@ -122,10 +127,11 @@ reading pipeline::current_reading() const
 		}
 		// The variance of the raw axis, in corrected units: the gain and
 		// cross-axis scale it by the row of the affine map (axes uncorrelated).
+		const auto &m = coefficients_now().m;
 		double scale = 0.0;
 		for (unsigned j = 0; j < n; ++j)
-			scale += m_[i][j] * m_[i][j];
-		var = std::max(var, v * (samples_ && cached_ ? scale : 1.0));
+			scale += m[i][j] * m[i][j];
+		var = std::max(var, v * scale);
 	}
 	r.averaged = cfg_.mode == averaging_mode::block
 			     ? (block_.blocks() ? block_.size() : block_.filling())
@@ -158,7 +164,7 @@ reading pipeline::current_reading() const
 void pipeline::set_calibration(const calibration &cal)
 {
 	cal_ = cal;
-	cached_ = false;
+	coef_.valid = false;
 	restart_mean();
 }
 
@@ -171,7 +177,7 @@ void pipeline::reset()
 {
 	restart_mean();
 	detector_.reset();
-	cached_ = false;
+	coef_.valid = false;
 	samples_ = 0;
 }
 

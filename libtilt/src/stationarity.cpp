@@ -24,16 +24,19 @@ bool stationarity_detector::push(const sample &s)
 	}
 	// Exponentially weighted mean and variance (West's update): O(1), no buffer,
 	// and it reacts within one sample to a jolt of a few times the threshold.
-	double var = 0.0;
+	// Only the sum of the per-axis variances is ever compared, and the update
+	// v ← (1 − α)(v + α·d²) is linear in v, so one summed variance is updated
+	// instead of three: the same value, a third of the work.
 	const double al = alpha_;
+	double d2 = 0.0;
 #pragma GCC unroll 3
 	for (std::size_t i = 0; i < 3; ++i) {
 		const double d = s.accel[i].value() - mean_[i];
-		const double v = (1.0 - al) * (var_[i] + al * d * d);
 		mean_[i] += al * d;
-		var_[i] = v;
-		var += v;
+		d2 += d * d;
 	}
+	const double var = (1.0 - al) * (var_ + al * d2);
+	var_ = var;
 	const double rate = std::fabs(s.yaw_rate.value());
 	changed_ = false;
 	if (stationary_) {
@@ -56,13 +59,13 @@ bool stationarity_detector::push(const sample &s)
 
 milli_g stationarity_detector::accel_rms() const
 {
-	return to_mg(g_force(std::sqrt(var_[0] + var_[1] + var_[2])));
+	return to_mg(g_force(std::sqrt(var_)));
 }
 
 void stationarity_detector::reset()
 {
 	mean_ = {};
-	var_ = {};
+	var_ = 0.0;
 	primed_ = false;
 	stationary_ = true;
 	changed_ = false;

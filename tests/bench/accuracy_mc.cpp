@@ -3,17 +3,22 @@
 // error model, each calibrated through the code tiltd runs (dummy backend →
 // orientation_capture → calibrate) and then measured at random angles and
 // temperatures through tilt::pipeline. Prints the worst-case and 99th-percentile
-// tilt error of three procedures beside the article's Table 1.
+// tilt error of three procedures beside the article's Table 1, then the same
+// procedures on the "corner" part (every Table 1 term at its limit, signs
+// aligned), which reproduces the article's arithmetic worst case by simulation,
+// and a summary of every figure against its target and the article's.
 //
 // Usage: bench_accuracy_mc [--parts N] [--seed S] [--measurements K]
 //                          [--capture-samples N] [--axes 2|3]
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -37,19 +42,44 @@ struct settings {
 	unsigned axes = 3;
 };
 
-tilt::dummy_config base_config(const settings &s, std::uint64_t part_seed, double temperature)
+// Independent noise for every capture and measurement of one part, as a real part
+// gives: the part comes from its seed, each run's noise from a seed of its own.
+class noise_seeds {
+public:
+	explicit noise_seeds(std::uint64_t part_seed) : base_(part_seed * 0x9e3779b97f4a7c15ull) {}
+	std::uint64_t next() { return base_ ^ (0xd1b54a32d192ed03ull * ++count_); }
+
+private:
+	std::uint64_t base_;
+	std::uint64_t count_ = 0;
+};
+
+// Where a part comes from: drawn from the population by seed, or a given one (the
+// corner), possibly aged.
+struct part_source {
+	std::uint64_t seed = 0;
+	const tilt::part *given = nullptr;
+	unsigned axes = 3;
+	std::chrono::nanoseconds age{};
+};
+
+tilt::dummy_config base_config(const part_source &src, double temperature, std::uint64_t noise)
 {
 	tilt::dummy_config cfg;
-	cfg.accel_axes = s.axes;
-	cfg.seed = part_seed;
+	cfg.accel_axes = src.axes;
+	cfg.seed = src.seed;
+	if (src.given)
+		cfg.custom_part = *src.given;
+	cfg.noise_seed = noise;
+	cfg.age = src.age;
 	cfg.temperature = tilt::celsius(temperature);
 	return cfg;
 }
 
-tilt::capture_result capture(const settings &s, std::uint64_t part_seed, position where,
-			     double temperature)
+tilt::capture_result capture(const settings &s, const part_source &src, noise_seeds &noise,
+			     position where, double temperature)
 {
-	auto cfg = base_config(s, part_seed, temperature);
+	auto cfg = base_config(src, temperature, noise.next());
 	cfg.gravity = where.expected();
 	tilt::dummy_backend sim(cfg);
 	tilt::orientation_capture cap(where, s.capture_samples);
@@ -74,76 +104,99 @@ std::vector<position> flips(unsigned axes)
 
 constexpr double ambient = 25.0, hot = 85.0, cold = -40.0;
 
-tilt::calibrate_options options_for(const tilt::dummy_backend &sim, tilt::calibration_method m)
+tilt::calibrate_options options_for(unsigned axes, tilt::calibration_method m)
 {
 	tilt::calibrate_options o;
 	o.method = m;
-	o.model = sim.info().model;
-	o.serial = sim.info().serial;
-	o.accel_axes = sim.info().accel_axes;
+	o.model = axes == 3 ? "adxc1501" : "adxc1500";
+	o.accel_axes = axes;
 	o.created = "2024-05-01T00:00:00Z";
 	return o;
 }
 
 // The article: ±1 g flip at ambient for offset and gain, and the offset at hot and
 // cold (level) for the three-point temperature compensation of the offset.
-tilt::calibration article_calibration(const settings &s, std::uint64_t seed,
-				      const tilt::dummy_backend &sim)
+tilt::calibration article_calibration(const settings &s, const part_source &src, noise_seeds &noise)
 {
 	std::vector<tilt::capture_result> caps;
-	for (const auto &p : flips(s.axes))
-		caps.push_back(capture(s, seed, p, ambient));
-	caps.push_back(capture(s, seed, {kind::level, {}}, hot));
-	caps.push_back(capture(s, seed, {kind::level, {}}, cold));
-	return tilt::calibrate(caps, options_for(sim, tilt::calibration_method::flip));
+	for (const auto &p : flips(src.axes))
+		caps.push_back(capture(s, src, noise, p, ambient));
+	caps.push_back(capture(s, src, noise, {kind::level, {}}, hot));
+	caps.push_back(capture(s, src, noise, {kind::level, {}}, cold));
+	return tilt::calibrate(caps, options_for(src.axes, tilt::calibration_method::flip));
 }
 
 // Beyond it: ±1 g on every axis at all three temperatures (offset and gain over
-// temperature; six-position with cross-axis on a 3-axis part) and angle captures
-// at ambient for the linearity fit.
-tilt::calibration best_calibration(const settings &s, std::uint64_t seed,
-				   const tilt::dummy_backend &sim)
+// temperature; six-position with cross-axis on a 3-axis part) and, at ambient,
+// captures tilted about y (pitch: x's linearity) and about x (roll: y's), both
+// giving z its own.
+tilt::calibration best_calibration(const settings &s, const part_source &src, noise_seeds &noise)
 {
 	std::vector<tilt::capture_result> caps;
 	for (double t : {ambient, hot, cold})
-		for (const auto &p : flips(s.axes))
-			caps.push_back(capture(s, seed, p, t));
-	for (double a : {-30.0, -20.0, -10.0, 10.0, 20.0, 30.0})
-		caps.push_back(capture(s, seed, {kind::angle, tilt::degrees(a)}, ambient));
-	return tilt::calibrate(caps, options_for(sim, tilt::calibration_method::automatic));
+		for (const auto &p : flips(src.axes))
+			caps.push_back(capture(s, src, noise, p, t));
+	for (double a : {-30.0, -20.0, -10.0, 10.0, 20.0, 30.0}) {
+		caps.push_back(capture(s, src, noise, {kind::angle, tilt::degrees(a)}, ambient));
+		caps.push_back(capture(s, src, noise, {kind::roll, tilt::degrees(a)}, ambient));
+	}
+	return tilt::calibrate(caps, options_for(src.axes, tilt::calibration_method::automatic));
 }
 
 struct procedure {
 	const char *name;
 	std::size_t average_n;
+	const char *article;   // the article's worst case, degrees ("-": none)
+	double target = 0.0;   // degrees
 	std::vector<double> pitch_err;
 	std::vector<double> roll_err;
 	std::size_t covered = 0; // |error| within the live accuracy estimate
 	std::size_t count = 0;
 };
 
-void measure(const settings &s, std::uint64_t seed, const tilt::calibration &cal,
-	     tilt::orientation pose, double temperature, procedure &proc)
+struct outcome {
+	double pitch_err = 0.0;
+	double roll_err = 0.0;
+	double tilt_axis_err = 0.0; // corrected mean of x minus sin(pitch), g
+	double accuracy = 0.0;      // the pipeline's live estimate, degrees
+};
+
+// One reading of `average_n` samples at a pose. `peak` is added to every sample
+// (per axis, g): the corner's noise at its 6σ peak.
+outcome measure(const part_source &src, std::uint64_t noise, const tilt::calibration &cal,
+		tilt::orientation pose, double temperature, std::size_t average_n,
+		const std::array<double, 3> &peak = {})
 {
-	auto cfg = base_config(s, seed, temperature);
+	auto cfg = base_config(src, temperature, noise);
 	cfg.start = pose;
 	tilt::dummy_backend sim(cfg);
 	tilt::pipeline_config pc;
-	pc.average_n = proc.average_n;
+	pc.average_n = average_n;
 	tilt::pipeline p(pc, cal);
 	std::size_t n = 0;
 	const tilt::sample_sink sink = [&](const tilt::sample &x) {
-		p.push(x);
+		tilt::sample y = x;
+		for (std::size_t i = 0; i < 3; ++i)
+			y.accel[i] += tilt::g_force(peak[i]);
+		p.push(y);
 		++n;
 	};
-	while (n < proc.average_n)
-		sim.read(sink, proc.average_n - n);
+	while (n < average_n)
+		sim.read(sink, average_n - n);
 	const auto r = p.current_reading();
-	const double ep = std::fabs(r.pitch.value() - pose.pitch.value());
-	const double er = std::fabs(r.roll.value() - pose.roll.value());
-	proc.pitch_err.push_back(ep);
-	proc.roll_err.push_back(er);
-	proc.covered += std::max(ep, er) <= r.accuracy.value() ? 1 : 0;
+	outcome o;
+	o.pitch_err = std::fabs(r.pitch.value() - pose.pitch.value());
+	o.roll_err = std::fabs(r.roll.value() - pose.roll.value());
+	o.tilt_axis_err = p.mean_accel()[0].value() - std::sin(tilt::to_rad(pose.pitch).value());
+	o.accuracy = r.accuracy.value();
+	return o;
+}
+
+void record(procedure &proc, const outcome &o)
+{
+	proc.pitch_err.push_back(o.pitch_err);
+	proc.roll_err.push_back(o.roll_err);
+	proc.covered += std::max(o.pitch_err, o.roll_err) <= o.accuracy ? 1 : 0;
 	proc.count += 1;
 }
 
@@ -159,6 +212,71 @@ double percentile(std::vector<double> v, double q)
 double worst(const std::vector<double> &v)
 {
 	return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+
+double deg_of(double x)
+{
+	return std::asin(std::clamp(x, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+// The corner: the arithmetic worst case of Table 1 made a part (make_corner_part:
+// sensitivity +3 %, offset +15 mg, nonlinearity +10 mg at ±30°, offset variation
+// +50 mg = the 40 mg parabola at 105 °C plus 10 mg of ageing drift) with the signs
+// aligned to add up in the pitch, calibrated new and noise-free (the article's
+// calibration is exact: 0 mg after it), and measured at the end of its ageing time
+// with the noise at its 6σ peak of the averaged mean (6·4 mg/√n) added to every
+// sample. The angle (pitch only, the article's tilt axis x, −30…30° in 5° steps)
+// and the temperature (−40, 25, 85, 105 °C) of the worst error are searched, not
+// assumed.
+struct corner_kind {
+	const char *name;
+	unsigned axes;
+	// Signs per axis for a positive pitch error (negated for the other corner).
+	// For the tri-axis formula pitch = atan2(x, √(y² + z²)) a smaller z steepens
+	// the pitch too, so z's terms take the opposite sign of x's.
+	std::array<int, 3> sign;
+	bool article_formula; // θ = asin(A) on one axis, as Table 1 converts
+};
+
+struct corner_result {
+	double pitch_err = 0.0;
+	double tilt_axis_mg = 0.0; // signed error of the tilt axis at the worst point
+	double angle = 0.0;
+	double temperature = 0.0;
+	bool covered = false;
+};
+
+corner_result corner(const settings &s, const corner_kind &k, const procedure &proc)
+{
+	const tilt::error_model model;
+	const double sigma = tilt::to_g(model.noise_rms).value();
+	corner_result worst_case;
+	for (const int flip : {1, -1}) {
+		std::array<int, 3> sign{};
+		for (std::size_t i = 0; i < 3; ++i)
+			sign[i] = flip * k.sign[i];
+		const tilt::part p = tilt::make_corner_part(model, sign, k.axes);
+		part_source src{0, &p, k.axes, {}};
+		noise_seeds noise(0);
+		tilt::calibration cal;
+		if (proc.average_n == 100)
+			cal = article_calibration(s, src, noise);
+		else if (proc.average_n == 1000)
+			cal = best_calibration(s, src, noise);
+		src.age = std::chrono::duration_cast<std::chrono::nanoseconds>(model.ageing_time);
+		std::array<double, 3> peak{};
+		for (std::size_t i = 0; i < k.axes; ++i)
+			peak[i] = sign[i] * 6.0 * sigma / std::sqrt(static_cast<double>(proc.average_n));
+		for (double t : {cold, ambient, hot, 105.0})
+			for (double a = -30.0; a <= 30.0; a += 5.0) {
+				const auto o = measure(src, noise.next(), cal, {tilt::degrees(a), tilt::degrees(0.0)},
+						       t, proc.average_n, peak);
+				if (o.pitch_err > worst_case.pitch_err)
+					worst_case = {o.pitch_err, 1000.0 * o.tilt_axis_err, a, t,
+						      o.pitch_err <= o.accuracy};
+			}
+	}
+	return worst_case;
 }
 
 settings parse(int argc, char **argv)
@@ -204,55 +322,126 @@ int main(int argc, char **argv)
 	const settings s = parse(argc, argv);
 	const auto start = std::chrono::steady_clock::now();
 
-	procedure uncal{"(a) uncalibrated, 1 sample", 1, {}, {}, 0, 0};
-	procedure article{"(b) article: flip + 3-point offset tempco, 100x", 100, {}, {}, 0, 0};
+	procedure uncal{"(a) uncalibrated, 1 sample", 1, "7.4", 7.4, {}, {}, 0, 0};
+	procedure article{"(b) article: flip + 3-point offset tempco, 100x", 100, "1.28", 1.28,
+			  {}, {}, 0, 0};
 	procedure best{s.axes == 3 ? "(c) six-position + offset/gain tempco + linearity, 1000x"
 				   : "(c) flip + offset/gain tempco + linearity, 1000x",
-		       1000, {}, {}, 0, 0};
+		       1000, "-", 0.5, {}, {}, 0, 0};
+	procedure *procs[] = {&uncal, &article, &best};
 
 	// The measurement conditions come from their own stream, so they do not
 	// depend on what the parts or the noise draw.
 	tilt::noise_generator conditions(s.seed ^ 0x5bd1e995u);
 	for (std::size_t i = 0; i < s.parts; ++i) {
-		const std::uint64_t seed = s.seed + i;
-		tilt::dummy_backend probe(base_config(s, seed, ambient));
+		const part_source src{s.seed + i, nullptr, s.axes, {}};
+		noise_seeds noise(src.seed);
 		const tilt::calibration none;
-		const tilt::calibration cal_b = article_calibration(s, seed, probe);
-		const tilt::calibration cal_c = best_calibration(s, seed, probe);
+		const tilt::calibration cal_b = article_calibration(s, src, noise);
+		const tilt::calibration cal_c = best_calibration(s, src, noise);
 		for (std::size_t k = 0; k < s.measurements; ++k) {
 			const tilt::orientation pose{tilt::degrees(conditions.uniform(-30.0, 30.0)),
 						     tilt::degrees(conditions.uniform(-30.0, 30.0))};
 			const double t = conditions.uniform(-40.0, 105.0);
-			measure(s, seed, none, pose, t, uncal);
-			measure(s, seed, cal_b, pose, t, article);
-			measure(s, seed, cal_c, pose, t, best);
+			record(uncal, measure(src, noise.next(), none, pose, t, uncal.average_n));
+			record(article, measure(src, noise.next(), cal_b, pose, t, article.average_n));
+			record(best, measure(src, noise.next(), cal_c, pose, t, best.average_n));
 		}
 	}
+
+	const corner_kind corners[] = {
+		{"ADXC1500, pitch = asin(x)", 2, {1, 1, 0}, true},
+		{"ADXC1501, atan2(x, |y,z|)", 3, {1, 1, -1}, false},
+	};
+	corner_result corner_results[2][3];
+	for (std::size_t c = 0; c < 2; ++c)
+		for (std::size_t k = 0; k < 3; ++k)
+			corner_results[c][k] = corner(s, corners[c], *procs[k]);
 	const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
 	std::printf("Accuracy Monte Carlo: %zu simulated %s parts (seed %llu), %zu measurements each\n"
 		    "at random pitch and roll in +-30 deg and temperature in -40..105 degC; "
-		    "captures of %zu samples at 1 kHz.\n\n",
+		    "captures of %zu samples at 1 kHz,\neach capture and measurement with "
+		    "noise of its own.\n\n",
 		    s.parts, s.axes == 3 ? "ADXC1501" : "ADXC1500",
 		    static_cast<unsigned long long>(s.seed), s.measurements, s.capture_samples);
-	std::printf("%-58s %9s %9s %9s %9s %9s %8s\n", "procedure", "pitch max", "pitch p99",
-		    "roll max", "roll p99", "article", "covered");
-	const struct {
-		procedure *p;
-		const char *article;
-	} rows[] = {{&uncal, "7.4"}, {&article, "1.28"}, {&best, "-"}};
-	for (const auto &row : rows) {
-		const auto &p = *row.p;
-		std::printf("%-58s %8.3f° %8.3f° %8.3f° %8.3f° %8s° %7.2f%%\n", p.name, worst(p.pitch_err),
-			    percentile(p.pitch_err, 0.99), worst(p.roll_err), percentile(p.roll_err, 0.99),
-			    row.article, 100.0 * static_cast<double>(p.covered) / static_cast<double>(p.count));
+	std::printf("Population (each Table 1 term drawn per part: Gaussian, 3 sigma = limit, "
+		    "truncated)\n");
+	std::printf("%-58s %9s %9s %9s %9s %8s %8s %8s\n", "procedure", "pitch max", "pitch p99",
+		    "roll max", "roll p99", "target", "article", "covered");
+	for (const procedure *p : procs)
+		std::printf("%-58s %8.3f° %8.3f° %8.3f° %8.3f° %6s%.2g° %7s° %7.2f%%\n", p->name,
+			    worst(p->pitch_err), percentile(p->pitch_err, 0.99), worst(p->roll_err),
+			    percentile(p->roll_err, 0.99), "<= ", p->target, p->article,
+			    100.0 * static_cast<double>(p->covered) / static_cast<double>(p->count));
+	std::printf("'covered': share of measurements whose error is within the pipeline's live "
+		    "accuracy estimate.\n\n");
+
+	std::printf("Corner (every Table 1 term at its limit, signs aligned; worst over pitch -30..30 "
+		    "deg and -40/25/85/105 degC,\nat the end of the ageing time, noise at its 6-sigma "
+		    "peak 6*4 mg/sqrt(n); the 2-axis part's best calibration is a flip)\n");
+	std::printf("%-50s %-26s %9s %13s %11s %12s %8s %8s\n", "procedure", "part", "pitch err",
+		    "at", "x error", "asin(x err)", "article", "covered");
+	for (std::size_t k = 0; k < 3; ++k)
+		for (std::size_t c = 0; c < 2; ++c) {
+			const auto &r = corner_results[c][k];
+			char at[32];
+			std::snprintf(at, sizeof at, "%+.0f°, %.0f °C", r.angle, r.temperature);
+			std::printf("%-50.50s %-26s %8.2f° %13s %8.1f mg %11.2f° %7s° %8s\n",
+				    procs[k]->name, corners[c].name, r.pitch_err, at, r.tilt_axis_mg,
+				    deg_of(std::fabs(r.tilt_axis_mg) / 1000.0), procs[k]->article,
+				    r.covered ? "yes" : "no");
+		}
+	std::printf("Table 1 adds each term at its own worst (sensitivity 30 mg is its value at 1 g) "
+		    "and converts the\nsum at level, asin(129 mg) = 7.4 deg, asin(22.4 mg) = 1.28 deg: "
+		    "'asin(x err)' is that conversion of the\nsimulated corner's tilt-axis error. At "
+		    "+-30 deg, where the nonlinearity peaks, the sensitivity adds\n3 %% of 0.5 g = 15 "
+		    "mg (not 30), and asin is 1/cos(30) = 1.15x steeper than at level, so the real\n"
+		    "pitch error differs from the article's conversion. The tri-axis formula also "
+		    "sees z's errors.\n'covered' is mostly 'no' here: the corner's noise is a constant "
+		    "peak, invisible to the live\nestimate's noise measurement, and the ageing drift is "
+		    "past what it assumes for a calibrated part.\n");
+	std::printf("The population's worst case is below the corner's: its terms are drawn "
+		    "independently, so a part\nwith all of them at their limit and of the same "
+		    "sign, measured at the one angle and temperature\nwhere they peak, is a "
+		    "vanishingly rare draw (the noise alone at 6 sigma: 2e-9 per reading).\n\n");
+
+	// The summary: every figure against its target and the article's. The corner
+	// of (a) and (b) is the article's own worst case: its target is to reproduce
+	// the article's figure (within 25 %); every other figure has a bound.
+	std::printf("Summary (degrees)                                          measured  article  target       status\n");
+	auto bound = [](const char *what, double v, const char *art, double target) {
+		std::printf("  %-56s %7.3f %8s  <= %-7.2f  %s\n", what, v, art, target,
+			    v <= target ? "met" : "NOT MET");
+	};
+	auto reproduce = [](const char *what, double v, double art) {
+		const double dev = 100.0 * (v - art) / art;
+		std::printf("  %-56s %7.3f %8.2f  ~= article  %s (%+.0f %%)\n", what, v, art,
+			    std::fabs(dev) <= 25.0 ? "reproduced" : "NOT REPRODUCED", dev);
+	};
+	const char *labels[] = {"(a) uncalibrated", "(b) article's method", "(c) best pipeline"};
+	const double article_deg[] = {7.4, 1.28, 1.28};
+	for (std::size_t k = 0; k < 3; ++k) {
+		const procedure &p = *procs[k];
+		std::string l = std::string(labels[k]) + ", population worst pitch";
+		bound(l.c_str(), worst(p.pitch_err), p.article, p.target);
+		l = std::string(labels[k]) + ", population worst roll";
+		bound(l.c_str(), worst(p.roll_err), p.article, p.target);
+		for (std::size_t c = 0; c < 2; ++c) {
+			l = std::string(labels[k]) + ", corner " + corners[c].name;
+			if (k < 2 && corners[c].article_formula)
+				reproduce(l.c_str(), corner_results[c][k].pitch_err, article_deg[k]);
+			else if (k < 2) // z's errors add: beyond the article's single axis
+				std::printf("  %-56s %7.3f %8.2f  -          (z adds; not Table 1's "
+					    "formula)\n", l.c_str(), corner_results[c][k].pitch_err,
+					    article_deg[k]);
+			else // better than the article's method on the same worst case
+				bound(l.c_str(), corner_results[c][k].pitch_err, "-", article_deg[k]);
+		}
 	}
-	std::printf("\n'covered': share of measurements whose error is within the pipeline's live "
-		    "accuracy estimate.\n"
-		    "The article's figures are arithmetic worst cases: every Table 1 term at its limit "
-		    "with the same sign\nat once, sensitivity counted in full at any angle, 6-sigma "
-		    "noise. Here each term is drawn per part\n(Gaussian, 3 sigma = limit, truncated) and "
-		    "measured where it happens to be, so a population's\nworst case stays below them.\n");
+	std::printf("  Targets: the population within Table 1's worst cases (7.4, 1.28 deg), the "
+		    "best pipeline within 0.5 deg;\n  the corner reproduces the article's worst "
+		    "case, and the best pipeline beats the article's method on it.\n");
 	std::printf("Monte Carlo time: %.1f s\n", secs);
 	return 0;
 }

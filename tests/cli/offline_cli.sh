@@ -92,11 +92,18 @@ case_simulate() {
 	expect_rc 0 "2-axis part leaves accel_z empty" '^0\.000000000,[^,]+,[^,]+,,' -- cat "$work/d.csv"
 	expect_rc 0 "pitch and roll in the metadata" '^# roll_deg=-4$' -- cat "$work/d.csv"
 	calibration_set "$work/set3" adxc1501 1
-	[ "$(ls "$work/set3" | wc -l)" -eq 24 ] && ok "3-axis set: 6 positions x 3 temperatures + 6 angles" ||
+	[ "$(ls "$work/set3" | wc -l)" -eq 30 ] && ok "3-axis set: 6 positions x 3 temperatures + 6 angles + 6 rolls" ||
 		fail "3-axis set has $(ls "$work/set3" | wc -l) files"
+	expect_rc 0 "roll capture labelled" '^# position=roll:-20$' -- cat "$work/set3/t25_roll-20.csv"
+	expect_rc 0 "roll capture's pose" '^# roll_deg=-20$' -- cat "$work/set3/t25_roll-20.csv"
 	calibration_set "$work/set2" adxc1500 1
-	[ "$(ls "$work/set2" | wc -l)" -eq 21 ] && ok "2-axis set: 5 positions x 3 temperatures + 6 angles" ||
+	[ "$(ls "$work/set2" | wc -l)" -eq 27 ] && ok "2-axis set: 5 positions x 3 temperatures + 6 angles + 6 rolls" ||
 		fail "2-axis set has $(ls "$work/set2" | wc -l) files"
+	tc simulate --calibration-set "$work/set4" --samples 50 --temperatures 25 --angles 15 --roll-angles '' >/dev/null
+	[ "$(ls "$work/set4" | wc -l)" -eq 7 ] && ok "--roll-angles '' writes no roll capture" ||
+		fail "set4 has $(ls "$work/set4" | wc -l) files"
+	tc simulate --pitch 0 --roll 12.5 --samples 10 -o "$work/r.csv"
+	expect_rc 0 "a pure roll is a known position" '^# position=roll:12.5$' -- cat "$work/r.csv"
 }
 
 case_simulate_errors() {

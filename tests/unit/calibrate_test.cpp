@@ -90,6 +90,33 @@ TEST(Calibrate, SixPositionWithTemperatureAndLinearityRecoversTheWholePart)
 	EXPECT_GT(cal.residual_rms.value(), 0.0);
 }
 
+TEST(Calibrate, RollCapturesFitTheLinearityOfY)
+{
+	test::synthetic_part part;
+	part.truth = test::awkward_truth(true, true, true);
+	part.truth.axis[1].k2 = -0.003;
+	part.truth.axis[1].k3 = 0.01;
+	part.noise_rms = 0.004;
+	const std::initializer_list<const char *> pitches = {"angle:-60", "angle:-30", "angle:30",
+							     "angle:60"};
+	auto caps = take(part, six, {-40, 25, 85});
+	for (const auto &c : take(part, pitches, {25}))
+		caps.push_back(c);
+	// Pitch captures leave y at 0 g: its nonlinearity cannot be fitted.
+	const auto pitch_only = calibrate(caps, {});
+	EXPECT_EQ(pitch_only.axis[1].k2, 0.0);
+	EXPECT_EQ(pitch_only.axis[1].k3, 0.0);
+	EXPECT_GT(worst_mg(pitch_only, part, 3, {-40, 25, 85}), 2.0);
+
+	for (const auto &c : take(part, {"roll:-60", "roll:-30", "roll:30", "roll:60"}, {25}))
+		caps.push_back(c);
+	const auto both = calibrate(caps, {});
+	EXPECT_TRUE(both.steps & step_linearity);
+	EXPECT_NE(both.axis[1].k3, 0.0);
+	EXPECT_LT(worst_mg(both, part, 3, {-40, 0, 25, 50, 85}), 1.0);
+	EXPECT_LT(both.residual_rms.value(), 0.5);
+}
+
 TEST(Calibrate, SixPositionRecoversCoefficientsOfALinearPart)
 {
 	test::synthetic_part part;

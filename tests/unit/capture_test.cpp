@@ -5,6 +5,7 @@
 
 #include "synthetic_part.hpp"
 #include "tilt/capture.hpp"
+#include "tilt/dummy_backend.hpp"
 #include "tilt/error.hpp"
 
 using namespace tilt;
@@ -21,6 +22,23 @@ TEST(Position, ParseAndFormat)
 		EXPECT_THROW((void)parse_position(bad), calibration_error) << bad;
 }
 
+TEST(Position, RollAndThePitchAlias)
+{
+	for (const char *n : {"roll:30", "roll:-12.5", "roll:90", "roll:0"})
+		EXPECT_EQ(to_string(parse_position(n)), n);
+	EXPECT_EQ(parse_position("roll:-12.5").where, position::kind::roll);
+	EXPECT_EQ(parse_position("roll:-12.5").angle.value(), -12.5);
+	// pitch: is another spelling of angle:, which stays the written form.
+	EXPECT_EQ(parse_position("pitch:7.5"), parse_position("angle:7.5"));
+	EXPECT_EQ(to_string(parse_position("pitch:7.5")), "angle:7.5");
+	EXPECT_NE(parse_position("roll:10"), parse_position("angle:10"));
+	EXPECT_TRUE(parse_position("roll:10").tilted());
+	EXPECT_TRUE(parse_position("angle:10").tilted());
+	EXPECT_FALSE(parse_position("+y").tilted());
+	for (const char *bad : {"roll:", "roll:91", "roll:-90.5", "roll:x", "pitch:", "pitch:100", "yaw:10"})
+		EXPECT_THROW((void)parse_position(bad), calibration_error) << bad;
+}
+
 TEST(Position, ExpectedVectors)
 {
 	const auto a = parse_position("angle:30").expected();
@@ -28,6 +46,25 @@ TEST(Position, ExpectedVectors)
 	EXPECT_NEAR(a[2].value(), std::sqrt(3.0) / 2, 1e-15);
 	EXPECT_EQ(parse_position("-x").expected()[0].value(), -1.0);
 	EXPECT_EQ(parse_position("level").expected(), parse_position("+z").expected());
+	const auto r = parse_position("roll:30").expected();
+	EXPECT_EQ(r[0].value(), 0.0);
+	EXPECT_NEAR(r[1].value(), 0.5, 1e-15);
+	EXPECT_NEAR(r[2].value(), std::sqrt(3.0) / 2, 1e-15);
+}
+
+TEST(Position, TiltsFollowTheSimulatorsOrientationConvention)
+{
+	// angle:DEG is the part at pitch DEG, roll:DEG at roll DEG (inclination.hpp).
+	for (double deg : {-60.0, -12.5, 0.0, 30.0, 90.0}) {
+		const auto pitch = gravity_in_sensor_frame({degrees(deg), degrees(0.0)});
+		const auto roll = gravity_in_sensor_frame({degrees(0.0), degrees(deg)});
+		const auto a = position{position::kind::angle, degrees(deg)}.expected();
+		const auto r = position{position::kind::roll, degrees(deg)}.expected();
+		for (std::size_t i = 0; i < 3; ++i) {
+			EXPECT_NEAR(a[i].value(), pitch[i].value(), 1e-15) << deg;
+			EXPECT_NEAR(r[i].value(), roll[i].value(), 1e-15) << deg;
+		}
+	}
 }
 
 TEST(Capture, CollectsTheMeanOfAStillPart)

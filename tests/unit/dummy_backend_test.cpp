@@ -273,3 +273,65 @@ TEST(DummyBackend, DemoScenarioIsShortAndMoves)
 	EXPECT_NEAR(max_pitch, 5.0, 1e-9);
 	EXPECT_GT(max_yaw, 0.0);
 }
+
+// One part, several captures: the noise seed alone changes the noise, not the part.
+TEST(DummyBackend, NoiseSeedGivesIndependentNoiseOfOnePart)
+{
+	dummy_config cfg;
+	cfg.seed = 5;
+	dummy_backend plain(cfg);
+	const auto a = take(plain, 4000);
+	// The default is the seed-derived stream: existing results do not move.
+	cfg.noise_seed = 5 ^ 0x6a09e667f3bcc909ull;
+	dummy_backend same(cfg);
+	const auto b = take(same, 4000);
+	cfg.noise_seed = 77;
+	dummy_backend other(cfg);
+	const auto c = take(other, 4000);
+	EXPECT_EQ(plain.simulated_part().axis[0].offset, other.simulated_part().axis[0].offset);
+	EXPECT_EQ(plain.simulated_part().serial, other.simulated_part().serial);
+	double mean_a = 0.0, mean_c = 0.0, cross = 0.0, sq = 0.0;
+	std::size_t equal = 0;
+	for (std::size_t k = 0; k < a.size(); ++k) {
+		EXPECT_EQ(a[k].accel, b[k].accel);
+		equal += a[k].accel[0] == c[k].accel[0] ? 1 : 0;
+		mean_a += a[k].accel[0].value();
+		mean_c += c[k].accel[0].value();
+	}
+	mean_a /= static_cast<double>(a.size());
+	mean_c /= static_cast<double>(c.size());
+	for (std::size_t k = 0; k < a.size(); ++k) {
+		cross += (a[k].accel[0].value() - mean_a) * (c[k].accel[0].value() - mean_c);
+		sq += (a[k].accel[0].value() - mean_a) * (a[k].accel[0].value() - mean_a);
+	}
+	// Same part: the means agree within the noise of two 4000-sample means
+	// (4 mg / √2000 ≈ 0.09 mg, 5σ); independent noise: no correlation.
+	EXPECT_NEAR(mean_a, mean_c, 0.45e-3);
+	EXPECT_LT(std::fabs(cross / sq), 0.08);
+	EXPECT_LT(equal, a.size() / 10);
+}
+
+// A given part and its age: the corner part after its ageing time reads its
+// offset, parabola and ageing drift at once.
+TEST(DummyBackend, CustomPartAndAge)
+{
+	error_model m;
+	m.quantize = false;
+	dummy_config cfg;
+	cfg.accel_axes = 3;
+	cfg.custom_part = make_corner_part(m, {1, -1, 0}, 2);
+	cfg.temperature = celsius(105);
+	cfg.age = std::chrono::duration_cast<std::chrono::nanoseconds>(m.ageing_time);
+	dummy_backend b(cfg);
+	EXPECT_EQ(b.info().accel_axes, 2u);
+	EXPECT_EQ(b.info().model, "adxc1500");
+	const auto s = take(b, 10);
+	for (const auto &x : s) {
+		EXPECT_NEAR(x.accel[0].value(), 0.065, 1e-12);
+		EXPECT_NEAR(x.accel[1].value(), -0.065, 1e-12);
+		EXPECT_NEAR(x.temperature.value(), 105.0, 1e-12);
+	}
+	cfg.age = {};
+	dummy_backend fresh(cfg);
+	EXPECT_NEAR(take(fresh, 1)[0].accel[0].value(), 0.055, 1e-12);
+}

@@ -263,3 +263,58 @@ TEST(PartModel, IdealPartReadsTheTruth)
 	EXPECT_DOUBLE_EQ(s.temperature.value(), 90.0);
 	EXPECT_EQ(s.time, std::chrono::nanoseconds(5h));
 }
+
+// The arithmetic worst case of Table 1 as a part: each term at its limit with the
+// requested sign, where the article puts it.
+TEST(PartModel, CornerPartHasEveryTableOneTermAtItsLimit)
+{
+	const error_model m = noiseless();
+	const auto p = make_corner_part(m, {1, 1, -1}, 3);
+	EXPECT_EQ(p.model, "adxc1501");
+	EXPECT_EQ(p.serial, "sim-corner++-");
+	const auto aged = std::chrono::duration_cast<std::chrono::nanoseconds>(m.ageing_time);
+	for (std::size_t i = 0; i < 3; ++i) {
+		const double s = i == 2 ? -1.0 : 1.0;
+		// Sensitivity and offset, seen by a flip of the new part at 25 °C.
+		auto e = vec(0, 0, 0);
+		e[i] = g_force(1.0);
+		const double up = p.expected(i, e, celsius(25), 0s).value();
+		e[i] = g_force(-1.0);
+		const double down = p.expected(i, e, celsius(25), 0s).value();
+		EXPECT_NEAR((up - down) / 2.0, 1.0 + s * 0.03, 1e-12);
+		EXPECT_NEAR((up + down) / 2.0, s * 15 * mg, 1e-12);
+		// The calibratable parabola: 40 mg at 105 °C, its extreme, 0 at 25 °C.
+		EXPECT_NEAR(p.temperature_offset_of(i, celsius(105)).value(), s * 40 * mg, 1e-12);
+		EXPECT_NEAR(p.temperature_offset_of(i, celsius(-40)).value(), s * 40 * mg * 65 * 65 / 6400,
+			    1e-12);
+		EXPECT_NEAR(max_over_temperature([&](celsius t) { return p.temperature_offset_of(i, t).value(); }),
+			    40 * mg, 1e-12);
+		// The uncalibratable 20 %: nothing when new, 10 mg at the end of the
+		// ageing time whatever the temperature.
+		for (double t : {-40.0, 25.0, 85.0, 105.0}) {
+			EXPECT_NEAR(p.drift(i, celsius(t), 0s).value(), 0.0, 1e-15);
+			EXPECT_NEAR(p.drift(i, celsius(t), aged).value(), s * 10 * mg, 1e-12);
+		}
+		EXPECT_NEAR(p.offset(i, celsius(105), aged).value(), s * 65 * mg, 1e-12);
+		// Nonlinearity: 10 mg at ±0.5 g (±30°) of the same sign, 0 at 0 and ±1 g.
+		for (double u : {-0.5, 0.5})
+			EXPECT_NEAR(p.nonlinearity(i, g_force(u)).value(), s * 10 * mg, 1e-12);
+		for (double u : {-1.0, 0.0, 1.0})
+			EXPECT_NEAR(p.nonlinearity(i, g_force(u)).value(), 0.0, 1e-15);
+		for (std::size_t j = 0; j < 3; ++j)
+			EXPECT_EQ(p.cross_axis[i][j], i == j ? 1.0 : 0.0);
+	}
+	// Noise-free: the caller adds the noise peak (it depends on the averaging).
+	noise_generator rng(1);
+	const auto a = p.measure(vec(0.5, 0, 0.866), celsius(105), aged, rng);
+	const auto b = p.measure(vec(0.5, 0, 0.866), celsius(105), aged, rng);
+	EXPECT_EQ(a.accel, b.accel);
+	EXPECT_NEAR(a.accel[0].value(), 0.5 * 1.03 + (15 + 40 + 10 + 10) * mg, 1e-12);
+
+	const auto flat = make_corner_part(m, {-1, 0, 0}, 2);
+	EXPECT_EQ(flat.model, "adxc1500");
+	EXPECT_EQ(flat.accel_axes, 2u);
+	EXPECT_NEAR(flat.offset(0, celsius(105), aged).value(), -65 * mg, 1e-12);
+	EXPECT_EQ(flat.offset(1, celsius(105), aged).value(), 0.0);
+	EXPECT_EQ(flat.axis[1].gain, 1.0);
+}

@@ -116,14 +116,12 @@ public:
 	using value_type = std::array<double, C>;
 
 	explicit running_mean(std::size_t n)
-		: ring_(n ? n : 1), cap_(ring_.size()), exact_every_(16 * cap_)
+		: ring_(n ? n : 1), cap_(ring_.size())
 	{
 	}
 
 	void push(const value_type &x)
 	{
-		if (count_ == 0)
-			shift_ = x;
 		// Work on local copies: a store into the ring could alias the sums, and
 		// the compiler would then keep every sum in memory.
 		value_type sum = sum_;
@@ -139,6 +137,8 @@ public:
 				slot[c] = d;
 			}
 		} else {
+			if (count_ == 0)
+				shift_ = x;
 #pragma GCC unroll 4
 			for (std::size_t c = 0; c < C; ++c) {
 				const double d = x[c] - shift_[c];
@@ -150,10 +150,13 @@ public:
 		}
 		sum_ = sum;
 		sq_ = sq;
-		if (++head_ == cap_)
+		// The exact recomputation is counted in windows, at the wrap of the
+		// ring: one test per sample instead of a counter and a test.
+		if (++head_ == cap_) {
 			head_ = 0;
-		if (++since_exact_ == exact_every_)
-			recompute();
+			if (++windows_ == exact_windows)
+				recompute();
+		}
 	}
 
 	[[nodiscard]] std::size_t capacity() const { return cap_; }
@@ -191,7 +194,7 @@ public:
 	{
 		count_ = 0;
 		head_ = 0;
-		since_exact_ = 0;
+		windows_ = 0;
 		sum_ = {};
 		sq_ = {};
 	}
@@ -203,7 +206,7 @@ private:
 	// variance's digits to cancellation.
 	void recompute()
 	{
-		since_exact_ = 0;
+		windows_ = 0;
 		if (count_ == 0)
 			return;
 		value_type centre{};
@@ -228,11 +231,11 @@ private:
 	}
 
 	std::vector<value_type> ring_;
+	static constexpr std::size_t exact_windows = 16;
 	std::size_t cap_;
-	std::size_t exact_every_;
 	std::size_t head_ = 0;
 	std::size_t count_ = 0;
-	std::size_t since_exact_ = 0;
+	std::size_t windows_ = 0; // ring wraps since the last exact recomputation
 	value_type shift_{};
 	value_type sum_{};
 	value_type sq_{};

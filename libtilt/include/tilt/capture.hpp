@@ -19,22 +19,32 @@
 namespace tilt {
 
 // A known orientation. "+x" means the sensor's x axis points up (it reads +1 g);
-// "level" is the mounting position, z up; "angle:DEG" is level rotated nose-up by
-// DEG about the y axis, so x reads sin(DEG) and z cos(DEG) (see inclination.hpp).
+// "level" is the mounting position, z up. Two kinds tilt level by DEG, in the
+// conventions of inclination.hpp and gravity_in_sensor_frame() (dummy_backend.hpp):
+//   "angle:DEG" (alias "pitch:DEG"): nose up by DEG about the y axis, so x reads
+//       sin(DEG), y 0 and z cos(DEG) — the pitch of a part at roll 0;
+//   "roll:DEG": left side up by DEG about the x axis (right-handed), so x reads 0,
+//       y sin(DEG) and z cos(DEG) — the roll of a part at pitch 0.
+// The angle captures let the planner fit the nonlinearity of x (angle), y (roll)
+// and z (either).
 struct position {
-	enum class kind { level, x_up, x_down, y_up, y_down, z_up, z_down, angle };
+	enum class kind { level, x_up, x_down, y_up, y_down, z_up, z_down, angle, roll };
 	kind where = kind::level;
-	degrees angle{}; // only for kind::angle
+	degrees angle{}; // only for kind::angle (about y) and kind::roll (about x)
 
 	// The specific force an ideal part reads in this position (g, sensor frame).
 	[[nodiscard]] std::array<g_force, 3> expected() const;
+	// An angle or roll capture: between the ±1 g positions, for the linearity fit.
+	[[nodiscard]] bool tilted() const { return where == kind::angle || where == kind::roll; }
 	friend bool operator==(const position &, const position &) = default;
 };
 
-// "level", "+x", "-x", "+y", "-y", "+z", "-z", "angle:DEG" (DEG in −90…90).
-// Throws tilt::calibration_error naming the bad text and the accepted forms.
+// "level", "+x", "-x", "+y", "-y", "+z", "-z", "angle:DEG" or "pitch:DEG", and
+// "roll:DEG" (DEG in −90…90). Throws tilt::calibration_error naming the bad text
+// and the accepted forms.
 [[nodiscard]] position parse_position(std::string_view text);
-// The inverse of parse_position ("angle:12.5"; shortest exact decimal).
+// The inverse of parse_position ("angle:12.5", "roll:-30"; shortest exact
+// decimal). A pitch is always written "angle:", the form tiltd's D-Bus API names.
 [[nodiscard]] std::string to_string(const position &p);
 
 struct capture_config {

@@ -73,6 +73,15 @@ struct dummy_config {
 	unsigned accel_axes = 3; // 2: ADXC1500, 3: ADXC1501
 	std::uint64_t seed = 1;
 	error_model errors{};
+	// The noise sequence's own seed; unset, it is derived from `seed`, so one part
+	// always has the same noise. Set it to capture one part several times with
+	// independent noise, as a real part gives.
+	std::optional<std::uint64_t> noise_seed;
+	// A given part (e.g. make_corner_part()) instead of the one drawn from `seed`
+	// and `errors`; its own accel_axes then applies.
+	std::optional<part> custom_part;
+	// Operating time of the part at the first sample: its drift ages with it.
+	std::chrono::nanoseconds age{};
 	double sample_rate_hz = 1000.0;
 
 	orientation start{};

@@ -175,4 +175,25 @@ private:
 // an ADXC1500, 3 an ADXC1501.
 [[nodiscard]] part draw_part(const error_model &model, std::uint64_t seed, unsigned accel_axes = 3);
 
+// A corner of Table 1: the part an arithmetic worst case describes, every
+// accelerometer term of the error model at its limit on axis i with the sign
+// sign[i] (+1 or -1; 0 leaves that axis perfect), deterministic:
+//   gain          1 + sign·sensitivity                     (3 % = 30 mg at 1 g)
+//   offset        sign·initial_offset at 25 °C              (15 mg)
+//   temperature   sign·α·dT², reaching sign·temperature_share·offset_variation at
+//                 t_max (105 °C, the farthest end from 25 °C) — the calibratable
+//                 80 % (40 mg), which a three-point compensation removes exactly
+//   drift         the other 20 % (10 mg), all of it ageing: 0 for a new part, sign·
+//                 (1 − temperature_share)·offset_variation after ageing_time, at any
+//                 temperature — what no calibration of the new part can remove
+//   nonlinearity  sign·nonlinearity at ±0.5 g (±30°) through the even shape alone,
+//                 so it adds to the error at either sign of the angle (10 mg)
+// No cross-axis coupling, gyro error or temperature-sensor error (not in Table 1),
+// and no noise: the article counts noise at its 6σ peak of the averaged mean
+// (24 mg for one sample, 2.4 mg for 100), which depends on the averaging and which
+// a random sequence practically never reaches, so a caller adds it to the samples
+// (see tests/bench/accuracy_mc.cpp).
+[[nodiscard]] part make_corner_part(const error_model &model, const std::array<int, 3> &sign,
+				    unsigned accel_axes = 3);
+
 } // namespace tilt

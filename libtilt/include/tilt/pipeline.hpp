@@ -7,7 +7,12 @@
 // and the sums of the mean); the calibration (affine at a given temperature, so
 // it commutes with the mean), trigonometry and the accuracy estimate run on the
 // mean in current_reading(). Temperature-dependent coefficients are cached and
-// re-evaluated when the temperature moves by more than coefficient_step.
+// re-evaluated, when a reading is made, if the newest sample's temperature moved by
+// more than coefficient_step: the temperature sensor's noise (0.02 °C rms) would
+// otherwise re-evaluate them every few samples on the hot path.
+//
+// The const accessors fill that cache, so one pipeline must not be read from two
+// threads at once (it is not written from two either).
 #pragma once
 
 #include <array>
@@ -35,8 +40,8 @@ struct pipeline_config {
 	stationarity_config stationarity{};
 	// Sensor frame → vehicle frame (IIO in_accel_mount_matrix, see mount.hpp).
 	matrix3 mount = identity3;
-	// Temperature-dependent coefficients are re-evaluated when the temperature
-	// moved by more than this since the last evaluation.
+	// Temperature-dependent coefficients are re-evaluated, at a reading, when the
+	// temperature moved by more than this since the last evaluation.
 	celsius coefficient_step{0.05};
 	accuracy_model accuracy{};
 };
@@ -70,7 +75,20 @@ public:
 	[[nodiscard]] std::array<g_force, 3> mean_accel() const;
 
 private:
-	void refresh_coefficients(double t);
+	// The calibration at one temperature as an affine map a = m·raw + t, then the
+	// linearity term when any axis has one. Means are of raw samples.
+	struct coefficients {
+		std::array<std::array<double, 3>, 3> m{};
+		std::array<double, 3> t{};
+		std::array<double, 3> k2{};
+		std::array<double, 3> k3{};
+		bool linear_only = true;
+		double temperature = 0.0;
+		bool valid = false;
+	};
+	// The coefficients at the newest sample's temperature (within coefficient_step).
+	[[nodiscard]] const coefficients &coefficients_now() const;
+	void refresh_coefficients(double t) const;
 	[[nodiscard]] std::array<double, 3> correct(const std::array<double, 3> &raw) const;
 	void restart_mean();
 
@@ -79,15 +97,7 @@ private:
 	stationarity_detector detector_;
 	running_mean<3> window_;
 	block_mean<3> block_;
-	// The calibration at the cached temperature as an affine map a = m·raw + t,
-	// then the linearity term when any axis has one. Means are of raw samples.
-	std::array<std::array<double, 3>, 3> m_{};
-	std::array<double, 3> t_{};
-	std::array<double, 3> k2_{};
-	std::array<double, 3> k3_{};
-	bool linear_only_ = true;
-	double cached_t_ = 0.0;
-	bool cached_ = false;
+	mutable coefficients coef_;
 	// Newest sample.
 	std::chrono::nanoseconds time_{};
 	double temperature_ = 25.0;

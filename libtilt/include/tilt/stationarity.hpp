@@ -54,7 +54,7 @@ private:
 	double enter_rate_; // °/s
 	double leave_rate_;
 	std::array<double, 3> mean_{};
-	std::array<double, 3> var_{};
+	double var_ = 0.0; // summed over the axes, g²
 	bool primed_ = false;
 	bool stationary_ = true;
 	bool changed_ = false;

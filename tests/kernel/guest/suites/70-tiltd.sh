@@ -44,11 +44,16 @@ stop_pid() { # stop_pid PID: TERM, then KILL after 10 s; returns its exit status
 	wait "$pid" 2>/dev/null
 }
 
+# The logs live on the guest's tmpfs: keep them with the results.
 cleanup() {
+	local f
 	stop_pid "$TILTD_PID"
 	stop_pid "$IIOD_PID"
 	stop_pid "$DBUS_PID"
 	TILTD_PID="" IIOD_PID="" DBUS_PID=""
+	for f in "$WORK"/*.log; do
+		[ -f "$f" ] && cp "$f" "$TILT_RESULTS/70-tiltd.${f##*/}"
+	done
 }
 trap cleanup EXIT
 
@@ -121,7 +126,7 @@ emul_attitude() { # emul_attitude PITCH ROLL
 }
 
 start_tiltd() { # start_tiltd LOGNAME ARGS...: tiltd in the background on the private bus
-	local log=$WORK/$1.log
+	local log=$WORK/tiltd-$1.log
 	shift
 	"$TILTD" --config=/dev/null --bus-address="$BUS" --log=stderr --backend=iio \
 		--state-dir="$WORK/state" --sample-rate="$RATE" "$@" >"$log" 2>&1 &
@@ -270,7 +275,7 @@ IIOD_PID=$!
 emul_attitude 10 0
 t0=$SECONDS
 start_tiltd iiod --uri=ip:127.0.0.1 --device=adxc1501
-if poll 90 state_is running; then
+if poll 45 state_is running; then
 	ok "tiltd runs over iiod ($((SECONDS - t0)) s to running)"
 	props Sensor SampleRate
 	note "Sensor='${P[Sensor]}' SampleRate=${P[SampleRate]}"
@@ -282,6 +287,8 @@ if poll 90 state_is running; then
 	check "tiltctl status shows Pitch -10.00° over iiod" \
 		grep -qE '^Pitch: +-(9\.9[5-9]|10\.0[0-5])° ± [0-9.]+°$' <<<"$out"
 else
+	timeout -k 2 30 iio_info -u ip:127.0.0.1 >"$WORK/iio_info-ip.log" 2>&1
+	note "iio_info -u ip:127.0.0.1: status $?, $(grep -c 'iio:device' "$WORK/iio_info-ip.log") devices"
 	not_ok "tiltd runs over iiod" "SensorState '$(prop SensorState)': $(tiltd_log) iiod: $(tail -n 2 "$WORK/iiod.log" | tr '\n' ' ')"
 fi
 stop_tiltd
@@ -294,16 +301,23 @@ note "phase took $((SECONDS - t0)) s"
 
 # sensor_cycle HOW GONE_CMD BACK_CMD
 sensor_cycle() {
-	local how=$1 gone=$2 back=$3 t ts0 ts1
+	local how=$1 gone=$2 back=$3 t ts0 ts1 w
 	CTX="local/$how"
-	emul_attitude 10 0
-	poll 30 pitch_near 10 1
+	# Below the alarm angle before, beyond it after: the alarm after the
+	# return can only come from the new part's readings.
+	emul_attitude 2 0
+	poll 30 pitch_near 2 1
+	poll 10 alarm_is 0
 	t=$SECONDS
 	eval "$gone"
+	# w: how long to wait for the recovery; short when the loss went unseen,
+	# so the suite still ends (and cleans up) within its timeout.
+	w=20
 	if poll 15 state_is no-sensor; then
 		ok "SensorState no-sensor after $how ($((SECONDS - t)) s)"
 	else
 		not_ok "SensorState no-sensor after $how" "SensorState '$(prop SensorState)'"
+		w=5
 	fi
 	props Pitch Roll Accuracy
 	check_eq "Pitch not available without a sensor" n/a "${P[Pitch]}"
@@ -315,19 +329,19 @@ sensor_cycle() {
 	emul_attitude -8 3
 	t=$SECONDS
 	eval "$back"
-	if poll 20 state_is running; then
+	if poll "$w" state_is running; then
 		ok "SensorState running again ($((SECONDS - t)) s)"
 	else
 		not_ok "SensorState running again" "SensorState '$(prop SensorState)': $(tiltd_log)"
 		return
 	fi
 	# Readings again: the new part's attitude, and time moving on.
-	check_attitude -8 3 20
+	check_attitude -8 3 "$w"
 	ts0=$(snap_ts)
 	nap 1
 	ts1=$(snap_ts)
 	check_ge "live Timestamp advances after $how" "$((${ts0:-0} + 1))" "${ts1:-}"
-	if poll 15 alarm_is 1; then ok "alarm on at -8° after $how"; else not_ok "alarm on at -8° after $how" "alarm $(emul_get alarm)"; fi
+	if poll "$w" alarm_is 1; then ok "alarm on at -8° after $how"; else not_ok "alarm on at -8° after $how" "alarm $(emul_get alarm)"; fi
 }
 CTX=local
 t0=$SECONDS
