@@ -12,6 +12,7 @@ work=$(mktemp -d /tmp/tilt-bench.XXXXXX)
 TILTD_PID=
 BUS_PID=
 cleanup() {
+	summary
 	[ -n "$TILTD_PID" ] && kill -TERM "$TILTD_PID" 2>/dev/null && wait "$TILTD_PID" 2>/dev/null
 	[ -n "$BUS_PID" ] && kill "$BUS_PID" 2>/dev/null && wait "$BUS_PID" 2>/dev/null
 	rm -rf "$work"
@@ -24,8 +25,23 @@ done
 
 section() { printf '\n=== %s\n\n' "$1"; }
 
+# The closing table: the Monte Carlo's own summary, then every performance figure
+# with its target. Printed on every exit path, so a skipped section still reports.
+summary_rows=()
+summary() {
+	[ -f "$work/mc.txt" ] || return 0
+	section "Summary"
+	sed -n '/^Summary (degrees)/,/^  the corner/p' "$work/mc.txt"
+	printf '\n%-56s %10s %10s  %s\n' "performance" "measured" "target" "status"
+	local r
+	for r in "${summary_rows[@]}"; do
+		IFS='|' read -r what v t st <<<"$r"
+		printf '  %-54s %10s %10s  %s\n' "$what" "$v" "$t" "$st"
+	done
+}
+
 section "Accuracy Monte Carlo (tests/bench/accuracy_mc.cpp)"
-"$BIN/bench_accuracy_mc" --parts "${TILT_BENCH_PARTS:-1000}"
+"$BIN/bench_accuracy_mc" --parts "${TILT_BENCH_PARTS:-1000}" | tee "$work/mc.txt"
 
 section "Pipeline timing (Google Benchmark, tests/bench/pipeline_bench.cpp)"
 "$BIN/bench_pipeline" --benchmark_min_time=0.5 2>&1 | grep -v 'Library was built as DEBUG'
@@ -45,8 +61,12 @@ per_sample() { # READ_EVERY
 	echo $(( (i2 - i1) / (n2 - n1) ))
 }
 if command -v valgrind >/dev/null; then
-	echo "instructions per sample: $(per_sample 100) (target < 200)   [push, and a reading every 100th sample as tiltd at 10 Hz]"
-	echo "instructions per sample: $(per_sample 0) (push only)"
+	ips_read=$(per_sample 100)
+	ips_push=$(per_sample 0)
+	echo "instructions per sample: $ips_read (target < 200)   [push, and a reading every 100th sample as tiltd at 10 Hz]"
+	echo "instructions per sample: $ips_push (push only)"
+	summary_rows+=("instructions per sample, push + reading every 100th|$ips_read|< 200|$( [ "$ips_read" -lt 200 ] && echo met || echo 'NOT MET')")
+	summary_rows+=("instructions per sample, push only|$ips_push|-|-")
 else
 	echo "valgrind not installed (make deps): instructions per sample not measured"
 fi
@@ -90,6 +110,10 @@ rss=$(awk '/^VmRSS/ { print $2 }' "/proc/$TILTD_PID/status")
 hwm=$(awk '/^VmHWM/ { print $2 }' "/proc/$TILTD_PID/status")
 anon=$(awk '/^RssAnon/ { print $2 }' "/proc/$TILTD_PID/status")
 file=$(awk '/^RssFile/ { print $2 }' "/proc/$TILTD_PID/status")
+read -r cpu_pct hwm_mb < <(awk -v t0="$t0" -v t1="$t1" -v w0="$w0" -v w1="$w1" -v hz="$hz" \
+	-v hwm="$hwm" 'BEGIN { printf "%.3f %.2f\n", 100 * (t1 - t0) / hz / (w1 - w0), hwm / 1024 }')
+summary_rows+=("tiltd CPU at 1 kHz, % of one core|$cpu_pct|< 0.2|$(awk -v v="$cpu_pct" 'BEGIN { print (v < 0.2 ? "met" : "NOT MET") }')")
+summary_rows+=("tiltd memory VmHWM, MB|$hwm_mb|< 4|$(awk -v v="$hwm_mb" 'BEGIN { print (v < 4 ? "met" : "NOT MET") }')")
 awk -v t0="$t0" -v t1="$t1" -v w0="$w0" -v w1="$w1" -v hz="$hz" -v rss="$rss" -v hwm="$hwm" \
 	-v anon="$anon" -v file="$file" 'BEGIN {
 	cpu = (t1 - t0) / hz
