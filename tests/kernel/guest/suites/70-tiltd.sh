@@ -343,17 +343,34 @@ sensor_cycle() {
 	check_ge "live Timestamp advances after $how" "$((${ts0:-0} + 1))" "${ts1:-}"
 	if poll "$w" alarm_is 1; then ok "alarm on at -8° after $how"; else not_ok "alarm on at -8° after $how" "alarm $(emul_get alarm)"; fi
 }
-CTX=local
+# tiltd started before the part exists: no-sensor, then running once it
+# appears (the reconnect path without a loss to notice first).
+CTX=local/late
 t0=$SECONDS
+detach
+emul_attitude 2 0
 start_tiltd local2 --uri=local: --device=tilt-emul \
 	--alarm-chip=adxc150x-emul --alarm-line=tilt-alarm \
 	--alarm-angle=5 --alarm-hysteresis=1
-if poll 60 state_is running; then
-	ok "tiltd runs on the emulated part again ($((SECONDS - t0)) s)"
+if poll 60 state_is no-sensor; then
+	ok "SensorState no-sensor before the part exists"
+else
+	not_ok "SensorState no-sensor before the part exists" "SensorState '$(prop SensorState)': $(tiltd_log)"
+fi
+check_eq "Pitch not available before the part exists" n/a "$(prop Pitch)"
+tctl status >/dev/null 2>&1
+check_eq "tiltctl status exit code before the part exists" 3 "$?"
+attach 1501
+dev=$(iio_dev adxc1501)
+spi=$(spi_dev_of "$dev")
+CTX=local
+if poll 30 state_is running; then
+	ok "tiltd runs once the part appears ($((SECONDS - t0)) s)"
+	check_attitude 2 0 20
 	sensor_cycle unbind "echo $spi >$drv/unbind" "echo $spi >$drv/bind"
 	sensor_cycle detach "emul_set attach 0" "attach 1501"
 else
-	not_ok "tiltd runs on the emulated part again" "SensorState '$(prop SensorState)': $(tiltd_log)"
+	not_ok "tiltd runs once the part appears" "SensorState '$(prop SensorState)': $(tiltd_log)"
 fi
 CTX=local
 stop_tiltd
