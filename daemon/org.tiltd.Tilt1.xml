@@ -74,8 +74,9 @@
          the capture; the temperature is recorded from the sensor. Replies when the
          capture is complete; CaptureProgress is emitted on the way. A capture is
          restarted when the part moves, and fails with NotStationary after 10 s
-         of motion. position: level, +x, -x, +y, -y, +z, -z, or angle:DEG for a
-         linearity point (DEG about the y axis, -90..90). samples: 16..100000. -->
+         of motion. position: level, +x, -x, +y, -y, +z, -z, or a linearity point:
+         angle:DEG (alias pitch:DEG, about the y axis) or roll:DEG (about the x
+         axis), DEG in -90..90. samples: 16..100000. -->
     <method name="Capture">
       <arg name="position" type="s" direction="in"/>
       <arg name="samples" type="u" direction="in"/>

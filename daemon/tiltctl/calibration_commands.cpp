@@ -49,6 +49,10 @@ std::string instruction(const std::string &position)
 		return "Place the part level (+Z points up)";
 	if (position.rfind("angle:", 0) == 0)
 		return "Tilt the part by " + position.substr(6) + "° about its Y axis";
+	if (position.rfind("pitch:", 0) == 0)
+		return "Tilt the part by " + position.substr(6) + "° about its Y axis";
+	if (position.rfind("roll:", 0) == 0)
+		return "Tilt the part by " + position.substr(5) + "° about its X axis";
 	if (position.size() == 2 && (position[0] == '+' || position[0] == '-'))
 		return "Turn the part so " + std::string(1, position[0]) +
 		       static_cast<char>(std::toupper(static_cast<unsigned char>(position[1]))) +
