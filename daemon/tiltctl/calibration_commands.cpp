@@ -419,8 +419,9 @@ void add_calibration_commands(CLI::App &app, context &ctx)
 	cal->require_subcommand(1);
 
 	{
-		auto *c = cal->add_subcommand("flip", "Two-point ±1g calibration of AXES (e.g. x, "
-						      "xy, xyz): offset and gain");
+		auto *c = cal->add_subcommand("flip", "Two-point ±1g calibration of AXES: offset and "
+						      "gain; the planner needs every axis of the part "
+						      "(xy on an ADXC1500, xyz on an ADXC1501)");
 		auto o = std::make_shared<cal_options>();
 		auto axes = std::make_shared<std::string>();
 		c->add_option("AXES", *axes, "Axes to flip")->required();

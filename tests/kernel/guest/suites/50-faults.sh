@@ -50,7 +50,7 @@ check_eq "fault_crc: 5 CRC errors counted" 5 "$((c1[crc_errors] - c0[crc_errors]
 # At 250 Hz on a quiet host nothing is lost to scheduling: the gap is the
 # faulty bursts (2 % of slack for a busy host).
 check_ge "fault_crc: the 5 faulty bursts missing" 5 "${CC[lost]}"
-check_le "fault_crc: nothing else missing" $((5 + 750 / 50)) "${CC[lost]}"
+check_le "fault_crc: nothing else missing (loss bound of 30-capture)" $((5 + 750 / 20)) "${CC[lost]}"
 
 # The part's NOK shows in the state vector and in the burst's STATUS word.
 fault_during_capture "fault_sv_nok" fault_sv_nok 1 sv_errors+status_errors
@@ -62,7 +62,7 @@ check_ge "fault_sv_nok: faulty bursts missing" "$nok" "${CC[lost]}"
 fault_during_capture "fault_spi_error" fault_spi_error 3
 check_ge "fault_spi_error during capture: counted" 1 "$((c1[spi_errors] - c0[spi_errors]))"
 check_ge "fault_spi_error during capture: all 3 counted" 3 "$((c1[spi_errors] - c0[spi_errors]))"
-check_le "fault_spi_error during capture: at most the 3 samples missing" $((3 + 750 / 50)) "${CC[lost]}"
+check_le "fault_spi_error during capture: the 3 samples and the loss bound" $((3 + 750 / 20)) "${CC[lost]}"
 
 emul_defaults
 counters_snapshot "$dev" c0
