@@ -10,5 +10,5 @@ target_include_directories(tilt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 # only its header at build time, so dummy and replay runs never map its libraries.
 target_include_directories(tilt PRIVATE ${LIBIIO_INCLUDE_DIRS})
 target_link_libraries(tilt PUBLIC nlohmann_json::nlohmann_json
-                           PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
+                           PRIVATE ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(tilt PROPERTIES POSITION_INDEPENDENT_CODE ON)

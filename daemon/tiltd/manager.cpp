@@ -275,7 +275,11 @@ void manager::attach_backend()
 		sd_event_source_set_enabled(src, SD_EVENT_ON);
 	}
 	sample_source_.reset(src);
-	sd_event_source_set_enabled(reconnect_source_.get(), SD_EVENT_OFF);
+	// While running, the reconnect timer becomes the liveness check.
+	liveness_mark_ = samples_total_;
+	sd_event_source_set_time_relative(reconnect_source_.get(),
+					  std::chrono::microseconds(reconnect_interval).count());
+	sd_event_source_set_enabled(reconnect_source_.get(), SD_EVENT_ONESHOT);
 	set_sensor_state("running");
 	const std::string sensor = info.model + (info.serial.empty() ? "" : " " + info.serial);
 	const log_field f[] = {{"TILT_SENSOR", sensor}, {"TILT_BACKEND", to_string(cfg_.backend)}};
@@ -309,6 +313,23 @@ void manager::lose_backend(const std::string &why, const char *state)
 
 void manager::on_reconnect()
 {
+	if (backend_ && sample_source_) {
+		// Running. An unbound IIO device never wakes its buffer's poll fd (the
+		// core reports no events once the device is gone), so a second without
+		// samples makes us read on our own: the read reports the loss. A sensor
+		// that is only stalled reads nothing and starves the watchdog.
+		const bool stalled = samples_total_ == liveness_mark_;
+		liveness_mark_ = samples_total_;
+		if (stalled)
+			on_samples_ready();
+		if (sample_source_) {
+			sd_event_source_set_time_relative(
+				reconnect_source_.get(),
+				std::chrono::microseconds(reconnect_interval).count());
+			sd_event_source_set_enabled(reconnect_source_.get(), SD_EVENT_ONESHOT);
+		}
+		return;
+	}
 	// Waiting for a sensor is a state, not a hang: the loop is alive, so the
 	// watchdog is fed here too. Only a running sensor that stops delivering
 	// starves it.

@@ -166,6 +166,7 @@ private:
 	std::uint64_t watchdog_usec_ = 0;
 	std::chrono::nanoseconds last_watchdog_{};
 	std::uint64_t samples_total_ = 0;
+	std::uint64_t liveness_mark_ = 0; // samples_total_ at the last liveness check
 	std::uint64_t read_failures_ = 0;
 
 	tilt::sample_sink sink_;

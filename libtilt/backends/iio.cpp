@@ -7,10 +7,15 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include <dlfcn.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
 #include <iio.h>
 
 #include "tilt/error.hpp"
@@ -25,6 +30,7 @@ namespace {
 // 1.4 MB of resident memory that runs on the dummy or replay backend never use.
 // iio.h still gives the types and, through decltype, each function's exact type.
 #define TILT_IIO_FUNCTIONS(X) \
+	X(iio_buffer_cancel) \
 	X(iio_buffer_destroy) \
 	X(iio_buffer_end) \
 	X(iio_buffer_first) \
@@ -323,6 +329,85 @@ bool lost_device_error(ssize_t err)
 
 } // namespace
 
+// A context whose buffer cannot be polled (libiio 0.24's network backend, for
+// iiod over ip:, has no non-blocking mode): a reader thread does the blocking
+// refills and hands each filled buffer to the event loop through an eventfd.
+// It refills again only once the loop has consumed the buffer, since a refill
+// reuses its memory; iio_buffer_cancel() ends a refill that blocks at close.
+struct refill_thread {
+	std::mutex m;
+	std::condition_variable cv;
+	bool filled = false;  // a refill result waits for the event loop
+	bool holding = false; // the event loop is reading the filled buffer
+	bool stop = false;
+	ssize_t result = 0;
+	int efd = -1;
+	std::thread th;
+
+	explicit refill_thread(iio_buffer *b) : efd(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC))
+	{
+		if (efd < 0)
+			throw backend_error("cannot create an eventfd for the IIO reader: " +
+					    std::string(std::strerror(errno)));
+		th = std::thread([this, b] { run(b); });
+	}
+	refill_thread(const refill_thread &) = delete;
+	refill_thread &operator=(const refill_thread &) = delete;
+
+	void run(iio_buffer *b)
+	{
+		for (;;) {
+			const ssize_t ret = iio().iio_buffer_refill(b);
+			std::unique_lock<std::mutex> l(m);
+			if (stop)
+				return;
+			result = ret;
+			filled = true;
+			const std::uint64_t one = 1;
+			if (::write(efd, &one, sizeof(one)) < 0) {
+				// The counter cannot overflow here: one write per refill.
+			}
+			cv.wait(l, [this] { return !filled || stop; });
+			if (stop || ret < 0)
+				return;
+		}
+	}
+
+	// The event loop's side. Returns false when no refill is ready.
+	bool take(ssize_t &ret)
+	{
+		std::uint64_t v;
+		if (::read(efd, &v, sizeof(v)) < 0) {
+			// Nothing counted: the flag below still decides.
+		}
+		std::lock_guard<std::mutex> l(m);
+		if (holding) {
+			holding = false;
+			filled = false;
+			cv.notify_one();
+			return false;
+		}
+		if (!filled)
+			return false;
+		holding = true;
+		ret = result;
+		return true;
+	}
+
+	void finish(iio_buffer *b)
+	{
+		{
+			std::lock_guard<std::mutex> l(m);
+			stop = true;
+		}
+		cv.notify_one();
+		iio().iio_buffer_cancel(b);
+		if (th.joinable())
+			th.join();
+		::close(efd);
+	}
+};
+
 struct iio_backend::impl {
 	iio_options opts;
 	context_ptr ctx;
@@ -341,6 +426,7 @@ struct iio_backend::impl {
 	const char *end = nullptr;
 	std::uint64_t delivered = 0;
 	int fd = -1;
+	std::unique_ptr<refill_thread> reader; // only for unpollable contexts
 
 	void open();
 	void close();
@@ -505,19 +591,26 @@ void iio_backend::impl::start()
 				    iio().iio_device_get_id(dev) + ": " + errno_text(err) +
 				    (err == EBUSY ? " (another program holds the buffer)" : ""));
 	}
-	int ret = iio().iio_buffer_set_blocking_mode(buf.get(), false);
-	if (ret < 0)
-		throw backend_error("cannot make the IIO buffer non-blocking: " + errno_text(-ret));
-	ret = iio().iio_buffer_get_poll_fd(buf.get());
-	if (ret < 0)
-		throw backend_error("IIO buffer has no poll fd: " + errno_text(-ret));
-	fd = ret;
+	const int nb = iio().iio_buffer_set_blocking_mode(buf.get(), false);
+	const int pfd = nb < 0 ? nb : iio().iio_buffer_get_poll_fd(buf.get());
+	if (pfd >= 0) {
+		fd = pfd;
+	} else {
+		if (nb == 0)
+			iio().iio_buffer_set_blocking_mode(buf.get(), true);
+		reader = std::make_unique<refill_thread>(buf.get());
+		fd = reader->efd;
+	}
 	cursor = end = nullptr;
 	step = 0;
 }
 
 void iio_backend::impl::close()
 {
+	if (reader) {
+		reader->finish(buf.get());
+		reader.reset();
+	}
 	buf.reset();
 	ctx.reset();
 	dev = nullptr;
@@ -566,7 +659,14 @@ read_status iio_backend::read(const sample_sink &sink, std::size_t max_samples)
 	std::size_t n = 0;
 	while (n < max_samples) {
 		if (d.cursor >= d.end) {
-			const ssize_t ret = iio().iio_buffer_refill(d.buf.get());
+			ssize_t ret = 0;
+			if (d.reader) {
+				// Hand the consumed buffer back, then take a new one if ready.
+				if (!d.reader->take(ret) && !d.reader->take(ret))
+					break;
+			} else {
+				ret = iio().iio_buffer_refill(d.buf.get());
+			}
 			if (ret == -EAGAIN || ret == -EINTR || ret == 0)
 				break;
 			if (ret < 0) {

@@ -330,7 +330,12 @@ sensor_cycle() {
 	t=$SECONDS
 	eval "$back"
 	if poll "$w" state_is running; then
-		ok "SensorState running again ($((SECONDS - t)) s)"
+		# Still "running" from before when the loss went unseen: no news.
+		if [ "$w" = 20 ]; then
+			ok "SensorState running again ($((SECONDS - t)) s)"
+		else
+			note "SensorState running, but it never left running"
+		fi
 	else
 		not_ok "SensorState running again" "SensorState '$(prop SensorState)': $(tiltd_log)"
 		return
