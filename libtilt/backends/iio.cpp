@@ -428,6 +428,12 @@ struct iio_backend::impl {
 	int fd = -1;
 	std::unique_ptr<refill_thread> reader; // only for unpollable contexts
 
+	impl() = default;
+	impl(const impl &) = delete;
+	impl &operator=(const impl &) = delete;
+	// The reader thread must be stopped before the buffer it refills goes.
+	~impl() { close(); }
+
 	void open();
 	void close();
 	iio_device *find_device() const;
