@@ -30,7 +30,7 @@ for tool in qemu-system-x86_64 cpio gzip xz gcc make modprobe depmod timeout; do
 	command -v "$tool" >/dev/null || die "$tool is missing: run 'make deps'"
 done
 BUSYBOX=/bin/busybox
-[ -x "$BUSYBOX" ] && "$BUSYBOX" --list | grep -qx insmod ||
+[ -x "$BUSYBOX" ] && "$BUSYBOX" --list | grep -x insmod >/dev/null ||
 	die "static busybox missing at $BUSYBOX: run 'make deps' (busybox-static)"
 dpkg-query -W -f='${db:Status-Status}' busybox-static 2>/dev/null | grep -qx installed ||
 	die "$BUSYBOX is not the static busybox the initramfs needs: run 'make deps' (busybox-static)"
