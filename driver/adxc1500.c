@@ -103,6 +103,11 @@
 #define ADXC1500_SPI_CS_HIGH_US			5
 #define ADXC1500_BURST_CS_HIGH_US		8
 
+enum adxc1500_variant {
+	ADXC1500,
+	ADXC1501,
+};
+
 enum adxc1500_sv {
 	ADXC1500_SV_INIT,
 	ADXC1500_SV_OK,
@@ -391,7 +396,7 @@ static const int adxc1500_lpf_hz[] = { 0, 200, 100, 50, 25 };
  *        per LSB and an offset of 25 / 0.004 = 6250 LSB
  */
 static const struct adxc1500_chip_info adxc1500_chip_info[] = {
-	{
+	[ADXC1500] = {
 		.name = "adxc1500",
 		.prod_id = 1500,
 		.channels = adxc1500_channels,
@@ -412,7 +417,8 @@ static const struct adxc1500_chip_info adxc1500_chip_info[] = {
 		.self_test_ms = 20,
 		.default_spi_hz = 4 * HZ_PER_MHZ,
 		.max_spi_hz = 8 * HZ_PER_MHZ,
-	}, {
+	},
+	[ADXC1501] = {
 		.name = "adxc1501",
 		.prod_id = 1501,
 		.channels = adxc1501_channels,
@@ -450,22 +456,33 @@ static u8 adxc1500_crc4(u32 frame)
 	return crc;
 }
 
-static __be32 adxc1500_frame(u8 addr, bool write, u16 val)
+static __be32 adxc1500_frame_finish(u32 frame)
 {
-	u32 frame = FIELD_PREP(ADXC1500_SPI_ADDR_MSK, addr);
-
-	if (write)
-		frame |= ADXC1500_SPI_WRITE_MSK |
-			 FIELD_PREP(ADXC1500_SPI_DATA_MSK, val);
 	frame |= FIELD_PREP(ADXC1500_SPI_CRC_MSK, adxc1500_crc4(frame));
 
 	return cpu_to_be32(frame);
+}
+
+static __be32 adxc1500_read_frame(u8 addr)
+{
+	return adxc1500_frame_finish(FIELD_PREP(ADXC1500_SPI_ADDR_MSK, addr));
+}
+
+static __be32 adxc1500_write_frame(u8 addr, u16 val)
+{
+	return adxc1500_frame_finish(FIELD_PREP(ADXC1500_SPI_ADDR_MSK, addr) |
+				     ADXC1500_SPI_WRITE_MSK |
+				     FIELD_PREP(ADXC1500_SPI_DATA_MSK, val));
 }
 
 static bool adxc1500_crc4_ok(u32 frame)
 {
 	return FIELD_GET(ADXC1500_SPI_CRC_MSK, frame) == adxc1500_crc4(frame);
 }
+
+/* Flags of one register access */
+#define ADXC1500_XFER_WRITE		BIT(0)	/* a write of @val, else a read */
+#define ADXC1500_XFER_IN_FAULT		BIT(1)	/* accept SV=NOK answers too */
 
 /*
  * One access: the command frame, then two NOP frames. The first NOP brings
@@ -474,12 +491,12 @@ static bool adxc1500_crc4_ok(u32 frame)
  * without depending on what came before this message.
  *
  * Returns -ECOMM when the controller fails, -EAGAIN while the part boots
- * (SV=INIT), -EREMOTEIO on a device fault (SV=NOK) unless @allow_nok, -EIO
- * when the part refused the frame (SV=SPI error) and -EBADMSG when the
- * answer is corrupt or a frame was lost.
+ * (SV=INIT), -EREMOTEIO on a device fault (SV=NOK) unless the flags have
+ * ADXC1500_XFER_IN_FAULT, -EIO when the part refused the frame (SV=SPI
+ * error) and -EBADMSG when the answer is corrupt or a frame was lost.
  */
-static int adxc1500_xfer_once(struct adxc1500_state *st, u8 addr, bool write,
-			      u16 val, u16 *out, bool allow_nok)
+static int adxc1500_xfer_once(struct adxc1500_state *st, u8 addr, u16 val,
+			      u16 *out, unsigned int flags)
 {
 	struct device *dev = &st->spi->dev;
 	u32 ans, next;
@@ -487,8 +504,11 @@ static int adxc1500_xfer_once(struct adxc1500_state *st, u8 addr, bool write,
 
 	lockdep_assert_held(&st->lock);
 
-	st->reg_tx[0] = adxc1500_frame(addr, write, val);
-	st->reg_tx[1] = adxc1500_frame(ADXC1500_NOP_REG, false, 0);
+	if (flags & ADXC1500_XFER_WRITE)
+		st->reg_tx[0] = adxc1500_write_frame(addr, val);
+	else
+		st->reg_tx[0] = adxc1500_read_frame(addr);
+	st->reg_tx[1] = adxc1500_read_frame(ADXC1500_NOP_REG);
 	st->reg_tx[2] = st->reg_tx[1];
 
 	ret = spi_sync_transfer(st->spi, st->reg_xfer, ARRAY_SIZE(st->reg_xfer));
@@ -516,7 +536,7 @@ static int adxc1500_xfer_once(struct adxc1500_state *st, u8 addr, bool write,
 		dev_warn_ratelimited(dev, "SPI error state for 0x%02x\n", addr);
 		return -EIO;
 	case ADXC1500_SV_NOK:
-		if (allow_nok)
+		if (flags & ADXC1500_XFER_IN_FAULT)
 			break;
 		adxc1500_count(st, ADXC1500_CNT_SV);
 		dev_warn_ratelimited(dev, "device fault state (read STATUS)\n");
@@ -544,37 +564,43 @@ static int adxc1500_xfer_once(struct adxc1500_state *st, u8 addr, bool write,
  * CRC, counter or echo mismatch): the part ignored or we lost just that
  * frame. A failing controller or a faulty part is not helped by a retry.
  */
-static int adxc1500_xfer(struct adxc1500_state *st, u8 addr, bool write,
-			 u16 val, u16 *out, bool allow_nok)
+static int adxc1500_xfer(struct adxc1500_state *st, u8 addr, u16 val,
+			 u16 *out, unsigned int flags)
 {
 	int ret;
 
-	ret = adxc1500_xfer_once(st, addr, write, val, out, allow_nok);
+	ret = adxc1500_xfer_once(st, addr, val, out, flags);
 	if (ret == -EIO || ret == -EBADMSG || ret == -EAGAIN)
-		ret = adxc1500_xfer_once(st, addr, write, val, out, allow_nok);
+		ret = adxc1500_xfer_once(st, addr, val, out, flags);
 
 	return ret ? -EIO : 0;
 }
 
+/*
+ * The register accessors below all need st->lock held: it guards the frame
+ * buffers, and the answers are pipelined across frames.
+ */
 static int adxc1500_read_reg(struct adxc1500_state *st, u8 reg, u16 *val)
 {
-	return adxc1500_xfer(st, reg, false, 0, val, false);
+	return adxc1500_xfer(st, reg, 0, val, 0);
 }
 
 /* Clear on read; allowed in the fault state, which is when it matters */
 static int adxc1500_read_status(struct adxc1500_state *st, u16 *status)
 {
-	return adxc1500_xfer(st, ADXC1500_STATUS_REG, false, 0, status, true);
+	return adxc1500_xfer(st, ADXC1500_STATUS_REG, 0, status,
+			     ADXC1500_XFER_IN_FAULT);
 }
 
 /* The answer to a write is what the register now holds */
-static int __adxc1500_write_reg(struct adxc1500_state *st, u8 reg, u16 val,
-				bool allow_nok)
+static int adxc1500_write_verified(struct adxc1500_state *st, u8 reg, u16 val,
+				   unsigned int flags)
 {
 	u16 readback;
 	int ret;
 
-	ret = adxc1500_xfer(st, reg, true, val, &readback, allow_nok);
+	ret = adxc1500_xfer(st, reg, val, &readback,
+			    flags | ADXC1500_XFER_WRITE);
 	if (ret)
 		return ret;
 
@@ -590,7 +616,14 @@ static int __adxc1500_write_reg(struct adxc1500_state *st, u8 reg, u16 val,
 
 static int adxc1500_write_reg(struct adxc1500_state *st, u8 reg, u16 val)
 {
-	return __adxc1500_write_reg(st, reg, val, false);
+	return adxc1500_write_verified(st, reg, val, 0);
+}
+
+/* For what must work in the part's fault state most of all: stopping DRDY */
+static int adxc1500_write_reg_in_fault(struct adxc1500_state *st, u8 reg,
+				       u16 val)
+{
+	return adxc1500_write_verified(st, reg, val, ADXC1500_XFER_IN_FAULT);
 }
 
 /* COMMAND is write-only: its echo is 0 and no readback */
@@ -598,7 +631,8 @@ static int adxc1500_command(struct adxc1500_state *st, u16 cmd)
 {
 	u16 echo;
 
-	return adxc1500_xfer(st, ADXC1500_COMMAND_REG, true, cmd, &echo, false);
+	return adxc1500_xfer(st, ADXC1500_COMMAND_REG, cmd, &echo,
+			     ADXC1500_XFER_WRITE);
 }
 
 /* ---- part bring-up ---- */
@@ -615,8 +649,8 @@ static int adxc1500_wait_ready(struct adxc1500_state *st)
 	int ret;
 
 	for (;;) {
-		ret = adxc1500_xfer_once(st, ADXC1500_NOP_REG, false, 0, &nop,
-					 true);
+		ret = adxc1500_xfer_once(st, ADXC1500_NOP_REG, 0, &nop,
+					 ADXC1500_XFER_IN_FAULT);
 		if (ret != -EAGAIN && ret != -EBADMSG)
 			return ret;
 		if (time_after(jiffies, timeout))
@@ -637,8 +671,8 @@ static int adxc1500_reset(struct adxc1500_state *st)
 	 * The part resets on this frame: the answer that would carry its echo
 	 * comes from a booting part, so send it alone and do not check it.
 	 */
-	st->reg_tx[0] = adxc1500_frame(ADXC1500_COMMAND_REG, true,
-				       ADXC1500_COMMAND_RESET_MSK);
+	st->reg_tx[0] = adxc1500_write_frame(ADXC1500_COMMAND_REG,
+					     ADXC1500_COMMAND_RESET_MSK);
 	ret = spi_write(st->spi, &st->reg_tx[0], sizeof(st->reg_tx[0]));
 	if (ret)
 		return dev_err_probe(dev, ret, "failed to send reset\n");
@@ -1119,7 +1153,7 @@ static int adxc1500_set_trigger_state(struct iio_trigger *trig, bool enable)
 	if (enable)
 		config |= ADXC1500_CONFIG_DRDY_EN_MSK;
 
-	ret = __adxc1500_write_reg(st, ADXC1500_CONFIG_REG, config, true);
+	ret = adxc1500_write_reg_in_fault(st, ADXC1500_CONFIG_REG, config);
 	if (ret && enable)
 		return ret;
 
@@ -1188,7 +1222,7 @@ static void adxc1500_prepare_xfers(struct adxc1500_state *st)
 	}
 
 	/* The command never changes: build it once */
-	st->burst_tx = adxc1500_frame(ADXC1500_BURST_CMD_REG, false, 0);
+	st->burst_tx = adxc1500_read_frame(ADXC1500_BURST_CMD_REG);
 	st->burst_xfer[0].tx_buf = &st->burst_tx;
 	st->burst_xfer[0].rx_buf = &st->burst_frame_rx;
 	st->burst_xfer[0].len = sizeof(st->burst_tx);
@@ -1367,9 +1401,8 @@ static int adxc1500_suspend(struct device *dev)
 	guard(mutex)(&st->lock);
 
 	/* Quiet DRDY; st->config keeps the value resume puts back */
-	return __adxc1500_write_reg(st, ADXC1500_CONFIG_REG,
-				    st->config & ~ADXC1500_CONFIG_DRDY_EN_MSK,
-				    true);
+	return adxc1500_write_reg_in_fault(st, ADXC1500_CONFIG_REG,
+					   st->config & ~ADXC1500_CONFIG_DRDY_EN_MSK);
 }
 
 /* The part may have lost power: wait for it, then put everything back */
@@ -1409,15 +1442,15 @@ static DEFINE_SIMPLE_DEV_PM_OPS(adxc1500_pm_ops, adxc1500_suspend,
 				adxc1500_resume);
 
 static const struct of_device_id adxc1500_of_match[] = {
-	{ .compatible = "adi,adxc1500", .data = &adxc1500_chip_info[0] },
-	{ .compatible = "adi,adxc1501", .data = &adxc1500_chip_info[1] },
+	{ .compatible = "adi,adxc1500", .data = &adxc1500_chip_info[ADXC1500] },
+	{ .compatible = "adi,adxc1501", .data = &adxc1500_chip_info[ADXC1501] },
 	{ }
 };
 MODULE_DEVICE_TABLE(of, adxc1500_of_match);
 
 static const struct spi_device_id adxc1500_id[] = {
-	{ "adxc1500", (kernel_ulong_t)&adxc1500_chip_info[0] },
-	{ "adxc1501", (kernel_ulong_t)&adxc1500_chip_info[1] },
+	{ "adxc1500", (kernel_ulong_t)&adxc1500_chip_info[ADXC1500] },
+	{ "adxc1501", (kernel_ulong_t)&adxc1500_chip_info[ADXC1501] },
 	{ }
 };
 MODULE_DEVICE_TABLE(spi, adxc1500_id);
