@@ -12,7 +12,7 @@ namespace {
 
 constexpr double two_pi = 2.0 * std::numbers::pi;
 
-// Register resolutions of the ADXC150x (adxc150x.md §2).
+// Register resolutions of the ADXC150x (docs/chip.md §2).
 constexpr double accel_lsb_per_g = 16384.0;
 constexpr double gyro_lsb_per_dps = 80.0;
 constexpr double gyro_range_dps = 300.0;

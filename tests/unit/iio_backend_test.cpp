@@ -104,7 +104,7 @@ TEST(IioMountMatrix, RefusesMalformedText)
 
 TEST(IioUnits, AdxcScalesGiveGDegreesPerSecondAndCelsius)
 {
-	// The scales of the ADXC150x driver (docs/adxc150x.md §4).
+	// The scales of the ADXC150x driver (docs/chip.md §4).
 	const iio_scaling accel{9.80665 / 16384.0, 0.0};
 	EXPECT_NEAR(iio_accel_to_g(16384, accel).value(), 1.0, 1e-12);
 	EXPECT_NEAR(iio_accel_to_g(-8192, accel).value(), -0.5, 1e-12);

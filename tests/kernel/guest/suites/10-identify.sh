@@ -1,7 +1,7 @@
 #!/bin/bash
 # SPDX-License-Identifier: MIT
 # Identification and channel set per part: name, label, channels, scales and
-# offsets from the spec (docs/adxc150x.md §4), raw reads against the emulator's
+# offsets of docs/chip.md §4, raw reads against the emulator's
 # static outputs, calibbias against the emulator's BIAS registers.
 . "$(dirname "$0")/../lib.sh"
 
