@@ -32,10 +32,12 @@
 #include <linux/regulator/consumer.h>
 #include <linux/seq_file.h>
 #include <linux/spi/spi.h>
+#include <linux/sysfs.h>
 #include <linux/units.h>
 
 #include <linux/iio/buffer.h>
 #include <linux/iio/iio.h>
+#include <linux/iio/sysfs.h>
 #include <linux/iio/trigger.h>
 #include <linux/iio/trigger_consumer.h>
 #include <linux/iio/triggered_buffer.h>
@@ -229,6 +231,7 @@ struct adxc1500_chip_info {
  * @info:		the detected part
  * @trig:		own data-ready trigger, NULL without an interrupt
  * @orientation:	mount matrix from the firmware
+ * @serial:		SERIAL_NUM, read once at probe: it names the part
  * @lock:		serialises register access: protects @reg_tx, @reg_rx,
  *			@reg_xfer and the cached configuration below, which
  *			always holds what the part was last verified to hold
@@ -256,6 +259,7 @@ struct adxc1500_state {
 	const struct adxc1500_chip_info *info;
 	struct iio_trigger *trig;
 	struct iio_mount_matrix orientation;
+	u16 serial;
 	/* Register access and the configuration cache, see above */
 	struct mutex lock;
 	u16 config;
@@ -723,6 +727,32 @@ static int adxc1500_identify(struct adxc1500_state *st)
 	return 0;
 }
 
+/*
+ * A calibration belongs to one part: userspace matches it against this
+ * serial. The firmware revision only goes to the log.
+ */
+static int adxc1500_read_serial(struct adxc1500_state *st)
+{
+	struct device *dev = &st->spi->dev;
+	u16 fw_rev;
+	int ret;
+
+	guard(mutex)(&st->lock);
+
+	ret = adxc1500_read_reg(st, ADXC1500_SERIAL_NUM_REG, &st->serial);
+	if (ret)
+		return dev_err_probe(dev, ret, "failed to read SERIAL_NUM\n");
+
+	ret = adxc1500_read_reg(st, ADXC1500_FW_REV_REG, &fw_rev);
+	if (ret)
+		return dev_err_probe(dev, ret, "failed to read FW_REV\n");
+
+	dev_dbg(dev, "%s serial %04x, firmware %x.%02x\n", st->info->name,
+		st->serial, fw_rev >> 8, fw_rev & 0xFF);
+
+	return 0;
+}
+
 static int adxc1500_self_test(struct adxc1500_state *st)
 {
 	struct device *dev = &st->spi->dev;
@@ -1024,7 +1054,27 @@ static int adxc1500_reg_access(struct iio_dev *indio_dev, unsigned int reg,
 	return 0;
 }
 
+/* Documentation/ABI/testing/sysfs-bus-iio: a hex string, two digits a byte */
+static ssize_t serialnumber_show(struct device *dev,
+				 struct device_attribute *attr, char *buf)
+{
+	struct adxc1500_state *st = iio_priv(dev_to_iio_dev(dev));
+
+	return sysfs_emit(buf, "%04x\n", st->serial);
+}
+static IIO_DEVICE_ATTR_RO(serialnumber, 0);
+
+static struct attribute *adxc1500_attrs[] = {
+	&iio_dev_attr_serialnumber.dev_attr.attr,
+	NULL
+};
+
+static const struct attribute_group adxc1500_attr_group = {
+	.attrs = adxc1500_attrs,
+};
+
 static const struct iio_info adxc1500_iio_info = {
+	.attrs = &adxc1500_attr_group,
 	.read_raw = adxc1500_read_raw,
 	.write_raw = adxc1500_write_raw,
 	.write_raw_get_fmt = adxc1500_write_raw_get_fmt,
@@ -1235,7 +1285,60 @@ static void adxc1500_prepare_xfers(struct adxc1500_state *st)
 					ARRAY_SIZE(st->burst_xfer));
 }
 
-/* ---- error counters (debugfs) ---- */
+/* ---- debugfs: identity, read from the part, and error counters ---- */
+
+static int adxc1500_debugfs_read_reg(struct adxc1500_state *st, u8 reg,
+				     u16 *val)
+{
+	guard(mutex)(&st->lock);
+
+	return adxc1500_read_reg(st, reg, val);
+}
+
+static int adxc1500_show_serial_number(void *arg, u64 *val)
+{
+	u16 serial;
+	int ret;
+
+	ret = adxc1500_debugfs_read_reg(arg, ADXC1500_SERIAL_NUM_REG, &serial);
+	if (ret)
+		return ret;
+	*val = serial;
+
+	return 0;
+}
+DEFINE_DEBUGFS_ATTRIBUTE(adxc1500_serial_number_fops,
+			 adxc1500_show_serial_number, NULL, "0x%.4llx\n");
+
+static int adxc1500_show_product_id(void *arg, u64 *val)
+{
+	u16 prod_id;
+	int ret;
+
+	ret = adxc1500_debugfs_read_reg(arg, ADXC1500_PROD_ID_REG, &prod_id);
+	if (ret)
+		return ret;
+	*val = prod_id;
+
+	return 0;
+}
+DEFINE_DEBUGFS_ATTRIBUTE(adxc1500_product_id_fops,
+			 adxc1500_show_product_id, NULL, "%llu\n");
+
+/* FW_REV is BCD: 0x0102 is 1.02 */
+static int adxc1500_firmware_revision_show(struct seq_file *s, void *unused)
+{
+	u16 rev;
+	int ret;
+
+	ret = adxc1500_debugfs_read_reg(s->private, ADXC1500_FW_REV_REG, &rev);
+	if (ret)
+		return ret;
+	seq_printf(s, "%x.%02x\n", rev >> 8, rev & 0xFF);
+
+	return 0;
+}
+DEFINE_SHOW_ATTRIBUTE(adxc1500_firmware_revision);
 
 static int adxc1500_counters_show(struct seq_file *s, void *unused)
 {
@@ -1255,10 +1358,18 @@ static void adxc1500_debugfs_init(struct iio_dev *indio_dev)
 	struct adxc1500_state *st = iio_priv(indio_dev);
 	struct dentry *d = iio_get_debugfs_dentry(indio_dev);
 
-	/* The IIO core removes its directory, and this file, on unregister */
-	if (IS_ENABLED(CONFIG_DEBUG_FS) && d)
-		debugfs_create_file("error_counters", 0444, d, st,
-				    &adxc1500_counters_fops);
+	/* The IIO core removes its directory, and these files, on unregister */
+	if (!IS_ENABLED(CONFIG_DEBUG_FS) || !d)
+		return;
+
+	debugfs_create_file_unsafe("serial_number", 0400, d, st,
+				   &adxc1500_serial_number_fops);
+	debugfs_create_file_unsafe("product_id", 0400, d, st,
+				   &adxc1500_product_id_fops);
+	debugfs_create_file("firmware_revision", 0400, d, st,
+			    &adxc1500_firmware_revision_fops);
+	debugfs_create_file("error_counters", 0444, d, st,
+			    &adxc1500_counters_fops);
 }
 
 /* ---- probe ---- */
@@ -1319,6 +1430,10 @@ static int adxc1500_core_probe(struct iio_dev *indio_dev, int irq)
 		return ret;
 
 	ret = adxc1500_identify(st);
+	if (ret)
+		return ret;
+
+	ret = adxc1500_read_serial(st);
 	if (ret)
 		return ret;
 
