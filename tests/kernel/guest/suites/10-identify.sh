@@ -1,6 +1,7 @@
 #!/bin/bash
 # SPDX-License-Identifier: MIT
-# Identification and channel set per part: name, label, channels, scales and
+# Identification and channel set per part: name, label, the serial number and
+# the identity files against the emulator's registers, channels, scales and
 # offsets of docs/chip.md §4, raw reads against the emulator's
 # static outputs, calibbias against the emulator's BIAS registers.
 . "$(dirname "$0")/../lib.sh"
@@ -10,6 +11,49 @@ load_emul >/dev/null 2>&1
 
 s16() { local v=$(($1)); [ $v -gt 32767 ] && v=$((v - 65536)); echo $v; }
 rd() { rd_file "$dev/$1"; }
+dbg() { rd_file "/sys/kernel/debug/iio/${dev##*/}/$1"; }
+
+# The identity the driver shows against the one the emulated part holds:
+# serialnumber is the IIO ABI's hex string, two digits a byte (driver/README.md);
+# the debugfs files read the part (SERIAL_NUM 0x…, PROD_ID decimal, FW_REV BCD).
+check_identity() {
+	local serial prod fw
+	serial=$(emul_reg SERIAL_NUM)
+	prod=$(emul_reg PROD_ID)
+	fw=$(emul_reg FW_REV)
+	if [ -z "$serial" ] || [ -z "$prod" ] || [ -z "$fw" ]; then
+		not_ok "identity registers" "the emulator's regs lack SERIAL_NUM, PROD_ID or FW_REV"
+		return
+	fi
+	check_eq "serialnumber is SERIAL_NUM" "$(printf %04x "$serial")" "$(rd serialnumber)"
+	check_eq "debugfs serial_number" "$(printf 0x%04x "$serial")" "$(dbg serial_number)"
+	check_eq "debugfs product_id" "$((prod))" "$(dbg product_id)"
+	check_eq "debugfs firmware_revision" "$(printf %x.%02x $((fw >> 8)) $((fw & 0xFF)))" \
+		"$(dbg firmware_revision)"
+}
+
+# An emulator that can set the serial shows that serialnumber is read at probe
+# (a new SERIAL_NUM under a bound driver waits for the next probe) while the
+# debugfs file reads the part. Leaves the part re-attached with its own serial.
+check_serial_follows_part() { # check_serial_follows_part PART
+	local before new=0xa5c3
+	if [ ! -e "$EMUL/serial_num" ]; then
+		skip "serialnumber read at probe" "the emulator has no serial_num control"
+		return
+	fi
+	before=$(rd serialnumber)
+	emul_set serial_num $new
+	check_eq "debugfs serial_number reads the part" "$new" "$(dbg serial_number)"
+	check_eq "serialnumber kept until the next probe" "$before" "$(rd serialnumber)"
+	if attach "$1"; then
+		dev=$(iio_dev "adxc$1")
+		check_eq "serialnumber after a new probe" "a5c3" "$(rd serialnumber)"
+	else
+		not_ok "serialnumber after a new probe" "no IIO device adxc$1 after re-attach"
+	fi
+	emul_set serial_num 0
+	attach "$1" && dev=$(iio_dev "adxc$1")
+}
 
 # Values no default produces, so that a read from the wrong register shows.
 declare -A STATIC=([accel_x]=1234 [accel_y]=-2345 [accel_z]=15000 [gyro_z]=-800 [temp]=500)
@@ -21,6 +65,7 @@ declare -A ATTR=([accel_x]=in_accel_x [accel_y]=in_accel_y [accel_z]=in_accel_z
 for part in 1501 1500; do
 	CTX=$part
 	emul_defaults
+	[ -e "$EMUL/serial_num" ] && emul_set serial_num 0
 	for k in "${!STATIC[@]}"; do emul_set "$k" "${STATIC[$k]}"; done
 	if ! attach "$part"; then
 		not_ok "probe" "no IIO device adxc$part after attach; dmesg: $(dmesg | tail -n 3 | tr '\n' ' ')"
@@ -30,6 +75,7 @@ for part in 1501 1500; do
 	ok "probe"
 	check_eq "name" "adxc$part" "$(rd name)"
 	check_eq "label" "tilt-emul" "$(rd label)"
+	check_identity
 
 	axes="accel_x accel_y"
 	[ "$part" = 1501 ] && axes="$axes accel_z"
@@ -87,6 +133,7 @@ for part in 1501 1500; do
 	check_eq "iio_attr reads sampling_frequency" "$(rd sampling_frequency)" \
 		"$(iio_attr -d "adxc$part" sampling_frequency 2>&1)"
 	check "iio_info shows the device" sh -c "iio_info 2>/dev/null | grep -q 'adxc$part'"
+	check_serial_follows_part "$part"
 done
 CTX=""
 detach
