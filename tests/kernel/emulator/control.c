@@ -33,6 +33,7 @@ enum adxc_param_id {
 	ADXC_P_FAULT_SELFTEST,
 	ADXC_P_FAULT_DROP_DRDY,
 	ADXC_P_PROD_ID,
+	ADXC_P_SERIAL_NUM,
 	ADXC_P_BUTTON,
 	ADXC_P_ALARM,
 };
@@ -63,6 +64,7 @@ static const struct adxc_param adxc_params[] = {
 	{ "fault_selftest", ADXC_P_FAULT_SELFTEST, 0644, 0, 1 },
 	{ "fault_drop_drdy", ADXC_P_FAULT_DROP_DRDY, 0644, 0, U32_MAX },
 	{ "prod_id", ADXC_P_PROD_ID, 0644, 0, U16_MAX },
+	{ "serial_num", ADXC_P_SERIAL_NUM, 0644, 0, U16_MAX },
 	{ "button", ADXC_P_BUTTON, 0644, 0, 1 },
 	{ "alarm", ADXC_P_ALARM, 0444, 0, 1 },
 };
@@ -109,6 +111,8 @@ static s64 adxc_param_get_locked(struct adxc_emul *emul, enum adxc_param_id id)
 		return env->fault_drop_drdy;
 	case ADXC_P_PROD_ID:
 		return env->prod_id;
+	case ADXC_P_SERIAL_NUM:
+		return env->serial_num;
 	case ADXC_P_BUTTON:
 		return env->button;
 	case ADXC_P_ALARM:
@@ -160,6 +164,9 @@ static void adxc_param_set_locked(struct adxc_emul *emul,
 		break;
 	case ADXC_P_PROD_ID:
 		env->prod_id = (u16)v;
+		break;
+	case ADXC_P_SERIAL_NUM:
+		env->serial_num = (u16)v;
 		break;
 	default:
 		break;
@@ -345,6 +352,7 @@ void adxc_control_init(struct adxc_emul *emul)
 	debugfs_create_file("regs", 0444, emul->debugfs, emul, &adxc_regs_fops);
 	debugfs_create_file("stats", 0444, emul->debugfs, emul,
 			    &adxc_stats_fops);
+	adxc_record_debugfs(emul);
 }
 
 void adxc_control_exit(struct adxc_emul *emul)

@@ -25,7 +25,7 @@ struct platform_device;
 struct spi_controller;
 struct spi_device;
 
-/* Register map of shared/docs/adxc150x.md §2 */
+/* Register map: docs/chip.md, "Register map" */
 #define ADXC_REG_NOP		0x00
 #define ADXC_REG_BURST_CMD	0x0A
 #define ADXC_REG_STATUS		0x0E
@@ -76,7 +76,7 @@ struct spi_device;
 #define ADXC_BOOT_MS		50
 #define ADXC_SELFTEST_MS	20
 
-/* SPI link of §1 */
+/* SPI link: docs/chip.md, "Link layer" */
 #define ADXC_FRAME_DATA		GENMASK(31, 16)
 #define ADXC_FRAME_ADDR		GENMASK(15, 8)
 #define ADXC_FRAME_WRITE	BIT(7)
@@ -137,6 +137,32 @@ struct adxc_emul_stats {
 	u64 resets;
 };
 
+/*
+ * The record of record.c: one entry per latched sample (latch_log) and per
+ * burst read (burst_log), in rings of ADXC_LOG_LEN entries.
+ */
+#define ADXC_LOG_LEN		32768
+#define ADXC_LOG_DRDY		BIT(0)	/* latch: DRDY raised */
+#define ADXC_LOG_DRDY_DROPPED	BIT(1)	/* latch: DRDY dropped by fault_drop_drdy */
+#define ADXC_LOG_BAD_CRC	BIT(2)	/* burst: CRC16 corrupted by fault_crc */
+#define ADXC_LOG_SV_NOK		BIT(3)	/* burst: sent in the fault state */
+
+struct adxc_log_entry {
+	s64 t_ns;			/* ktime_get() when it happened */
+	u16 cntr;			/* DATA_CNTR latched or sent */
+	u16 status;			/* burst: the STATUS word sent */
+	u16 flags;			/* ADXC_LOG_* */
+};
+
+struct adxc_emul;
+
+struct adxc_log {
+	struct adxc_emul *emul;
+	struct adxc_log_entry *ring;
+	u64 head;			/* entries written since the last reset */
+	bool on;			/* debugfs "record": off by default */
+};
+
 /* Everything the chip itself holds */
 struct adxc_emul_model {
 	unsigned int part;		/* 1500 or 1501 */
@@ -164,6 +190,7 @@ struct adxc_emul_model {
 	bool pending_idle;		/* it answers a NOP or BURST_CMD read */
 	u8 tc;
 	bool burst_armed;		/* last CS period was a valid read of 0x0A */
+	bool burst_sv_nok;		/* ... and its answer carried SV=NOK */
 };
 
 /* What the debugfs controls set: the world around the chip, and faults */
@@ -179,6 +206,7 @@ struct adxc_emul_env {
 	bool fault_selftest;
 	u32 fault_drop_drdy;
 	u16 prod_id;
+	u16 serial_num;			/* 0: the part's own */
 	bool button;
 	bool alarm;
 };
@@ -206,6 +234,8 @@ struct adxc_emul {
 	struct adxc_emul_env env;
 	struct adxc_emul_stats stats;
 	bool timer_running;
+	struct adxc_log latch_log;
+	struct adxc_log burst_log;
 };
 
 /* model.c — all called with emul->lock held */
@@ -240,6 +270,13 @@ void adxc_drdy_rearm_locked(struct adxc_emul *emul);
 int adxc_gpio_init(struct adxc_emul *emul);
 void adxc_gpio_exit(struct adxc_emul *emul);
 void adxc_gpio_set_button(struct adxc_emul *emul, bool value);
+
+/* record.c */
+int adxc_record_init(struct adxc_emul *emul);
+void adxc_record_exit(struct adxc_emul *emul);
+void adxc_record_locked(struct adxc_log *log, ktime_t now, u16 cntr, u16 status,
+			u16 flags);
+void adxc_record_debugfs(struct adxc_emul *emul);
 
 /* control.c */
 void adxc_control_init(struct adxc_emul *emul);

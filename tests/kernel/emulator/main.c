@@ -47,9 +47,12 @@ static int __init adxc_emul_init(void)
 	if (IS_ERR(emul->pdev))
 		return PTR_ERR(emul->pdev);
 
-	ret = adxc_irq_init(emul);
+	ret = adxc_record_init(emul);
 	if (ret)
 		goto err_pdev;
+	ret = adxc_irq_init(emul);
+	if (ret)
+		goto err_record;
 	ret = adxc_gpio_init(emul);
 	if (ret)
 		goto err_irq;
@@ -74,6 +77,8 @@ err_gpio:
 	adxc_gpio_exit(emul);
 err_irq:
 	adxc_irq_exit(emul);
+err_record:
+	adxc_record_exit(emul);
 err_pdev:
 	platform_device_unregister(emul->pdev);
 	return ret;
@@ -91,6 +96,7 @@ static void __exit adxc_emul_exit(void)
 	adxc_spi_unregister(emul);
 	adxc_gpio_exit(emul);
 	adxc_irq_exit(emul);
+	adxc_record_exit(emul);
 	platform_device_unregister(emul->pdev);
 }
 module_exit(adxc_emul_exit);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0
 /*
- * ADXC1500/ADXC1501 emulator: the chip model of shared/docs/adxc150x.md.
+ * ADXC1500/ADXC1501 emulator: the chip model of docs/chip.md.
  *
  * Every function here runs with emul->lock held, in any context (the SPI
  * message pump, the DRDY hrtimer in hard irq, debugfs), so nothing sleeps
@@ -76,7 +76,7 @@ const char *adxc_model_reg_name(u8 addr)
 	return desc ? desc->name : NULL;
 }
 
-/* 0xA XOR the seven nibbles of bits 31..4 (§1) */
+/* 0xA XOR the seven nibbles of bits 31..4 (docs/chip.md, link layer) */
 u8 adxc_crc4(u32 frame)
 {
 	u8 crc = 0xA;
@@ -343,14 +343,19 @@ bool adxc_model_latch(struct adxc_emul *emul, ktime_t now)
 	m->sample_read = false;
 	emul->stats.samples++;
 
-	if (!(m->config & ADXC_CONFIG_DRDY_EN))
+	if (!(m->config & ADXC_CONFIG_DRDY_EN)) {
+		adxc_record_locked(&emul->latch_log, now, m->data_cntr, 0, 0);
 		return false;
+	}
 	if (env->fault_drop_drdy) {
 		env->fault_drop_drdy--;
 		emul->stats.drdy_dropped++;
+		adxc_record_locked(&emul->latch_log, now, m->data_cntr, 0,
+				   ADXC_LOG_DRDY_DROPPED);
 		return false;
 	}
 	emul->stats.drdy++;
+	adxc_record_locked(&emul->latch_log, now, m->data_cntr, 0, ADXC_LOG_DRDY);
 	return true;
 }
 
@@ -431,7 +436,8 @@ static bool adxc_model_read(struct adxc_emul *emul, u8 addr, u16 *val,
 		*val = ADXC_FW_REV;
 		return true;
 	case ADXC_REG_SERIAL_NUM:
-		*val = m->part == 1500 ? ADXC_SERIAL_1500 : ADXC_SERIAL_1501;
+		*val = emul->env.serial_num ? emul->env.serial_num :
+		       m->part == 1500 ? ADXC_SERIAL_1500 : ADXC_SERIAL_1501;
 		return true;
 	case ADXC_REG_PROD_ID:
 		*val = emul->env.prod_id ? emul->env.prod_id :
@@ -471,8 +477,9 @@ static s16 *adxc_model_bias_reg(struct adxc_emul_model *m, u8 addr)
 }
 
 /*
- * Writes a register; *echo is what the register now holds (§1). A new
- * output data rate, or a reset, sets *rearm: the DRDY timer follows.
+ * Writes a register; *echo is what the register now holds (docs/chip.md,
+ * link layer). A new output data rate, or a reset, sets *rearm: the DRDY
+ * timer follows.
  */
 static bool adxc_model_write(struct adxc_emul *emul, u8 addr, u16 val,
 			     u16 *echo, bool *rearm, ktime_t now)
@@ -592,18 +599,20 @@ u32 adxc_model_frame(struct adxc_emul *emul, u32 mosi, ktime_t now,
 	} else {
 		m->pending = adxc_answer(addr, echo, adxc_model_sv(emul), m->tc);
 		m->burst_armed = !write && addr == ADXC_REG_BURST_CMD;
+		/* The host judges the burst by the state vector it came with */
+		m->burst_sv_nok = FIELD_GET(ADXC_FRAME_SV, miso) == ADXC_SV_NOK;
 		m->pending_idle = !write && (addr == ADXC_REG_NOP ||
 					     addr == ADXC_REG_BURST_CMD);
 	}
 	return miso;
 }
 
-/* The 16-byte period after a read of BURST_CMD (§3) */
+/* The 16-byte period after a read of BURST_CMD (docs/chip.md, burst read) */
 void adxc_model_burst(struct adxc_emul *emul, u8 *miso, ktime_t now)
 {
 	struct adxc_emul_model *m = &emul->model;
 	u16 words[ADXC_BURST_WORDS];
-	u16 crc;
+	u16 crc, log_flags;
 	int i;
 
 	adxc_model_advance(emul, now);
@@ -622,10 +631,13 @@ void adxc_model_burst(struct adxc_emul *emul, u8 *miso, ktime_t now)
 		miso[2 * i + 1] = words[i] & 0xFF;
 	}
 	crc = adxc_crc16(miso, ADXC_BURST_LEN - 2);
+	log_flags = m->burst_sv_nok ? ADXC_LOG_SV_NOK : 0;
 	if (emul->env.fault_crc) {
 		emul->env.fault_crc--;
 		crc ^= 0xA5A5;
+		log_flags |= ADXC_LOG_BAD_CRC;
 	}
+	adxc_record_locked(&emul->burst_log, now, words[6], words[0], log_flags);
 	miso[ADXC_BURST_LEN - 2] = crc >> 8;
 	miso[ADXC_BURST_LEN - 1] = crc & 0xFF;
 	m->sample_read = true;

@@ -19,7 +19,7 @@
 #include "compat.h"
 #include "emul.h"
 
-#define ADXC_SPI_MAX_HZ		8000000	/* the part's limit, §1 */
+#define ADXC_SPI_MAX_HZ		8000000	/* the part's limit (docs/chip.md) */
 #define ADXC_SPI_DEFAULT_HZ	4000000
 /* What the controller accepts, so a host that exceeds the part's limit is seen */
 #define ADXC_SPI_CTLR_MAX_HZ	50000000

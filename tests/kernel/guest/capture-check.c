@@ -9,6 +9,14 @@
  * emulator puts its DATA_CNTR n into gyro_z, so every sample says which chip
  * sample it is; the accelerations are then a known function of n.
  *
+ * With the emulator's record (-L latch_log -B burst_log, see
+ * tests/kernel/emulator/record.c) the capture is judged against what the chip
+ * actually did, not against nominal periods: every clean burst the chip sent
+ * must be in the capture once, nothing else may be, and each timestamp must
+ * belong to its own sample. -m drdy: the driver's own trigger, so a sample's
+ * timestamp lies in [DRDY of that sample, DRDY of the next one). -m trigger: a
+ * foreign trigger, so it lies in (the previous burst, this burst].
+ *
  * Output: key=value lines for the shell to compare.
  */
 #include <errno.h>
@@ -24,8 +32,24 @@ struct sample {
 	int64_t ts;
 };
 
+/* One line of a record file: "seq cntr t_ns status flags" */
+struct log_entry {
+	uint64_t seq;
+	int64_t t_ns;
+	unsigned int cntr, status, flags;
+};
+
+/* flags of tests/kernel/emulator/emul.h */
+#define LOG_DRDY	0x1
+#define LOG_BAD_CRC	0x4
+#define LOG_SV_NOK	0x8
+/* STATUS bits that make the driver drop a sample (driver/adxc1500.c) */
+#define STATUS_FAULT	0x01EEu
+
 struct opts {
 	int nch;
+	const char *latch_log, *burst_log;
+	int mode_trigger;
 	int cnt, ax, ay, az;
 	double amp_mdeg;
 	double period;
@@ -39,7 +63,8 @@ static void usage(void)
 {
 	fprintf(stderr,
 		"usage: capture-check -n NCH -c CNT_IDX [-x AX -y AY -z AZ] [-a AMP_MDEG -p PERIOD]\n"
-		"                     [-r RATE_HZ] [-t TOL_LSB] [-d] FILE\n");
+		"                     [-r RATE_HZ] [-t TOL_LSB] [-d]\n"
+		"                     [-L LATCH_LOG -B BURST_LOG [-m drdy|trigger]] FILE\n");
 	exit(2);
 }
 
@@ -76,6 +101,162 @@ static struct sample *read_capture(const struct opts *o, size_t *count)
 	fclose(f);
 	*count = n;
 	return s;
+}
+
+static struct log_entry *read_log(const char *path, size_t *count)
+{
+	size_t n = 0, cap = 1024;
+	struct log_entry *e = malloc(cap * sizeof(*e));
+	FILE *f = fopen(path, "r");
+	unsigned long long seq;
+	long long t;
+	unsigned int c, st, fl;
+
+	if (!f || !e) {
+		fprintf(stderr, "capture-check: %s: %s\n", path, strerror(errno));
+		exit(1);
+	}
+	while (fscanf(f, "%llu %u %lld %u %u", &seq, &c, &t, &st, &fl) == 5) {
+		if (n == cap) {
+			cap *= 2;
+			e = realloc(e, cap * sizeof(*e));
+			if (!e) {
+				perror("capture-check");
+				exit(1);
+			}
+		}
+		e[n].seq = seq;
+		e[n].cntr = c;
+		e[n].t_ns = t;
+		e[n].status = st;
+		e[n].flags = fl;
+		n++;
+	}
+	fclose(f);
+	*count = n;
+	return e;
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+	int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+
+	return x < y ? -1 : x > y;
+}
+
+/*
+ * The capture against the record: bursts matched to samples in order, then
+ * each timestamp against the DRDY (or burst) times around it.
+ */
+static void judge_record(const struct opts *o, const struct sample *s, size_t n)
+{
+	size_t nl, nb, i, j = 0, k;
+	struct log_entry *lat = read_log(o->latch_log, &nl);
+	struct log_entry *bur = read_log(o->burst_log, &nb);
+	long missing = 0, faulty = 0, unmatched = 0, ts_bad = 0, no_latch = 0;
+	long first_b = -1, last_b = -1, stale = 0;
+	size_t lc = 0;
+	int64_t *lat_ns = calloc(n ? n : 1, sizeof(*lat_ns));
+	size_t nlat = 0;
+	/* DATA_CNTR -> latest latch index (the record is shorter than 2^16) */
+	long *latch_of = malloc(65536 * sizeof(*latch_of));
+
+	if (!lat_ns || !latch_of)
+		exit(1);
+	for (i = 0; i < 65536; i++)
+		latch_of[i] = -1;
+	for (i = 0; i < nl; i++)
+		latch_of[lat[i].cntr & 0xFFFF] = (long)i;
+
+	for (i = 0; i < n; i++) {
+		unsigned int c = (uint16_t)s[i].v[o->cnt];
+		size_t m = j;
+
+		while (m < nb && bur[m].cntr != c)
+			m++;
+		if (m == nb) {
+			unmatched++;	/* a sample the chip never sent */
+			continue;
+		}
+		/* bursts in between were sent and are not in the capture */
+		for (k = j; k < m; k++) {
+			if ((bur[k].flags & (LOG_BAD_CRC | LOG_SV_NOK)) ||
+			    (bur[k].status & STATUS_FAULT))
+				faulty++;
+			else
+				missing++;	/* before the first sample too */
+		}
+		/* The burst must carry the newest sample the chip had latched */
+		while (lc + 1 < nl && lat[lc + 1].t_ns <= bur[m].t_ns)
+			lc++;
+		if (lc >= nl || lat[lc].t_ns > bur[m].t_ns || lat[lc].cntr != c)
+			stale++;
+		if (first_b < 0)
+			first_b = (long)m;
+		last_b = (long)m;
+		j = m + 1;
+
+		if (o->mode_trigger) {
+			if (s[i].ts > bur[m].t_ns || (m > 0 && s[i].ts <= bur[m - 1].t_ns))
+				ts_bad++;
+			if (nlat < n)
+				lat_ns[nlat++] = bur[m].t_ns - s[i].ts;
+			continue;
+		}
+		long l = latch_of[c];
+
+		if (l < 0 || lat[l].t_ns > bur[m].t_ns) {
+			no_latch++;
+			continue;
+		}
+		if (s[i].ts < lat[l].t_ns ||
+		    ((size_t)l + 1 < nl && s[i].ts >= lat[l + 1].t_ns))
+			ts_bad++;
+		if (nlat < n)
+			lat_ns[nlat++] = s[i].ts - lat[l].t_ns;
+	}
+
+	/* Samples the chip latched in the window that no burst read (overruns) */
+	long latched = 0, overrun = 0;
+
+	if (first_b >= 0) {
+		long lf = latch_of[bur[first_b].cntr], ll = latch_of[bur[last_b].cntr];
+
+		if (lf >= 0 && ll >= lf) {
+			latched = ll - lf + 1;
+			overrun = latched - (last_b - first_b + 1);
+			if (overrun < 0)
+				overrun = 0;
+		}
+	}
+	/* The chip's own period, from the DRDY times of the window */
+	int64_t *iv = calloc(nl ? nl : 1, sizeof(*iv));
+	size_t niv = 0;
+
+	if (!iv)
+		exit(1);
+	for (i = 1; i < nl; i++)
+		iv[niv++] = lat[i].t_ns - lat[i - 1].t_ns;
+	qsort(iv, niv, sizeof(*iv), cmp_i64);
+	qsort(lat_ns, nlat, sizeof(*lat_ns), cmp_i64);
+
+	/* A record that wrapped lost its beginning: the window is not whole */
+	printf("rec_wrapped=%d\n", (nl && lat[0].seq) || (nb && bur[0].seq));
+	printf("rec_latched=%zu\nrec_bursts=%zu\n", nl, nb);
+	printf("rec_window_latched=%ld\nrec_overrun=%ld\n", latched, overrun);
+	printf("rec_missing=%ld\nrec_faulty=%ld\nrec_unmatched=%ld\nrec_no_latch=%ld\n",
+	       missing, faulty, unmatched, no_latch);
+	printf("rec_ts_bad=%ld\nrec_stale=%ld\n", ts_bad, stale);
+	printf("rec_latency_med_ns=%" PRId64 "\nrec_latency_p99_ns=%" PRId64
+	       "\nrec_latency_max_ns=%" PRId64 "\n",
+	       nlat ? lat_ns[nlat / 2] : 0, nlat ? lat_ns[nlat * 99 / 100] : 0,
+	       nlat ? lat_ns[nlat - 1] : 0);
+	printf("rec_period_med_ns=%" PRId64 "\n", niv ? iv[niv / 2] : 0);
+	free(iv);
+	free(lat_ns);
+	free(latch_of);
+	free(lat);
+	free(bur);
 }
 
 /* The emulator's sweep: theta(n) = amp * sin(2 pi n / period), about y. */
@@ -116,8 +297,16 @@ int main(int argc, char **argv)
 	struct sample *s;
 	int c;
 
-	while ((c = getopt(argc, argv, "n:c:x:y:z:a:p:r:t:d")) != -1) {
+	while ((c = getopt(argc, argv, "n:c:x:y:z:a:p:r:t:dL:B:m:")) != -1) {
 		switch (c) {
+		case 'L': o.latch_log = optarg; break;
+		case 'B': o.burst_log = optarg; break;
+		case 'm':
+			if (strcmp(optarg, "trigger") == 0)
+				o.mode_trigger = 1;
+			else if (strcmp(optarg, "drdy") != 0)
+				usage();
+			break;
 		case 'n': o.nch = atoi(optarg); break;
 		case 'c': o.cnt = atoi(optarg); break;
 		case 'x': o.ax = atoi(optarg); break;
@@ -131,7 +320,8 @@ int main(int argc, char **argv)
 		default: usage();
 		}
 	}
-	if (optind + 1 != argc || o.nch < 1 || o.nch > 16 || o.cnt < 0 || o.cnt >= o.nch)
+	if (optind + 1 != argc || o.nch < 1 || o.nch > 16 || o.cnt < 0 || o.cnt >= o.nch ||
+	    !o.latch_log != !o.burst_log)
 		usage();
 	o.file = argv[optind];
 	s = read_capture(&o, &n);
@@ -209,6 +399,9 @@ int main(int argc, char **argv)
 		printf("period_ns=%.0f\n", span_n > 0 ? (double)(s[n - 1].ts - s[0].ts) / span_n : 0.0);
 		printf("jitter_bad=%ld\nmax_dev_ns=%.0f\n", jitter_bad, maxdev);
 	}
+
+	if (o.latch_log)
+		judge_record(&o, s, n);
 
 	if (o.dump)
 		for (i = 0; i < n; i++) {

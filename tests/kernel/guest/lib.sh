@@ -159,6 +159,8 @@ emul_defaults() {
 	emul_set fault_selftest 0
 	emul_set fault_drop_drdy 0
 	emul_set prod_id 0
+	emul_set serial_num 0
+	emul_set record 0
 }
 
 # --- the driver's IIO device ---------------------------------------------------
@@ -206,12 +208,28 @@ spi_dev_of() { basename "$(readlink -f "$1/..")"; }
 # --- buffered capture ------------------------------------------------------------
 
 # capture NAME SAMPLES OUTFILE [iio_readdev options...]: read SAMPLES samples
-# of every channel; iio_readdev's stderr goes to OUTFILE.err.
+# of every channel; iio_readdev's stderr goes to OUTFILE.err. Blocks of at most
+# 1000 samples (libiio gives the kernel buffer four blocks: seconds of slack
+# for a reader the guest schedules late). The timeout only guards against a
+# hang: generous, since a starved guest is slow but not wrong.
 capture() {
-	local name=$1 n=$2 out=$3
+	local name=$1 n=$2 out=$3 b
 	shift 3
-	timeout -k 2 $((n / 50 + 30)) iio_readdev -T 10000 "$@" -s "$n" "$name" >"$out" 2>"$out.err"
+	b=$((n < 1000 ? n : 1000))
+	timeout -k 2 $((n / 10 + 120)) iio_readdev -T 30000 -b "$b" "$@" -s "$n" "$name" \
+		>"$out" 2>"$out.err"
 }
+
+# The emulator's record of what the chip did (tests/kernel/emulator/record.c):
+# record_start empties and starts it, record_stop stops it and copies the two
+# logs to PREFIX.latch and PREFIX.burst; cc_record_args prints the matching
+# capture-check options.
+record_start() { emul_set record 1; }
+record_stop() { # record_stop PREFIX
+	emul_set record 0
+	cat "$EMUL/latch_log" >"$1.latch" && cat "$EMUL/burst_log" >"$1.burst"
+}
+cc_record_args() { echo "-L $1.latch -B $1.burst"; }
 
 # cc_run ARGS...: run capture-check, its key=value lines land in CC[key].
 declare -gA CC

@@ -14,7 +14,8 @@ export TILT_MODDIR=${1:?usage: run-guest.sh MODDIR}
 HERE=$(cd "$(dirname "$0")" && pwd)
 : "${TILT_RESULTS:?}"
 RESULT=$TILT_RESULTS/result.txt
-SUITE_TIMEOUT=${TILT_SUITE_TIMEOUT:-300}
+# A bound against a hang, not a speed target: a starved guest is slow, not wrong.
+SUITE_TIMEOUT=${TILT_SUITE_TIMEOUT:-1200}
 : >"$RESULT"
 
 SUITE=setup
@@ -40,6 +41,8 @@ for s in "$HERE"/suites/*.sh; do
 	# shellcheck disable=SC2053 # a glob on purpose
 	[[ $name == ${TILT_GUEST_SUITES:-*} ]] || continue
 	t0=$(date +%s)
+	# The host prints these lines as progress while the guest runs.
+	SUITE=$name note "start"
 	SUITE=$name timeout -k 5 "$SUITE_TIMEOUT" bash "$s"
 	rc=$?
 	SUITE=$name

@@ -7,16 +7,22 @@
 #
 # Environment: TILT_KERNEL_OUT (output dir, default build/kernel; one run at a
 # time per dir), TILT_KERNELS="61 612" (which to run), TILT_VM_TIMEOUT (s per
-# boot, default 300), TILT_VM_PARALLEL=1 (boot both at once; off by default
-# because the 1 kHz capture checks want the CPU), TILT_GUEST_SUITES (glob of
+# boot, default 2400: a bound against a hung guest, not a speed target),
+# TILT_VM_PARALLEL=0 (boot one after the other), TILT_GUEST_SUITES (glob of
 # suite names to run, default all).
+#
+# The kernels boot in parallel by default. Nothing the guests assert depends on
+# how much CPU they get (the capture checks judge the driver against the
+# emulator's own record, not against the clock), so the only question is wall
+# time: two single-vCPU guests on two cores finish together, and beside a
+# CPU-bound process two guests get a larger share of the machine than one.
 set -uo pipefail
 
 START=$(date +%s)
 ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
 VM_DIR=$ROOT/tests/kernel/vm
 OUT_BASE=${TILT_KERNEL_OUT:-$ROOT/build/kernel}
-TIMEOUT=${TILT_VM_TIMEOUT:-600}
+TIMEOUT=${TILT_VM_TIMEOUT:-2400}
 KERNELS=${TILT_KERNELS:-61 612}
 
 say() { echo "test-kernel: $*"; }
@@ -218,11 +224,7 @@ gcc -O2 -Wall -Wextra -Werror -o "$OUT_BASE/tools/capture-check" \
 	"$ROOT/tests/kernel/guest/capture-check.c" -lm ||
 	die "building tests/kernel/guest/capture-check.c failed"
 
-# The timing checks (1 kHz capture, DRDY rate) assume the guest gets a core.
 read -r LOAD0 _ </proc/loadavg
-if awk -v l="$LOAD0" -v n="$(nproc)" 'BEGIN { exit !(l > 1.5 * n) }'; then
-	say "WARNING: host load $LOAD0 on $(nproc) cores: software emulation will be starved and the timing checks may fail"
-fi
 
 for tag in $KERNELS; do
 	kv=KVER_$tag
@@ -231,13 +233,40 @@ for tag in $KERNELS; do
 	prepare "$tag"
 done
 
-if [ "${TILT_VM_PARALLEL:-0}" = 1 ]; then
+# Progress while the guests run: each suite's start and end, and every failed
+# check, as the guests write them into their result files.
+progress() { # progress TAG... (runs until killed)
+	local -A seen=()
+	local tag kv res line n
+	while :; do
+		for tag in "$@"; do
+			kv=KVER_$tag
+			res=$OUT_BASE/${!kv}/results/result.txt
+			[ -f "$res" ] || continue
+			n=0
+			while IFS= read -r line; do
+				n=$((n + 1))
+				[ "$n" -gt "${seen[$tag]:-0}" ] || continue
+				case $line in
+				"# "*": start" | "# "*": took "* | "not ok "*)
+					echo "test-kernel: [${!kv}] ${line#\# }" ;;
+				esac
+			done <"$res"
+			seen[$tag]=$n
+		done
+		sleep 5
+	done
+}
+
+progress $KERNELS &
+PROGRESS_PID=$!
+if [ "${TILT_VM_PARALLEL:-1}" = 1 ]; then
 	for tag in $KERNELS; do
 		kv=KVER_$tag
 		say "booting ${!kv}"
 		boot "$tag" &
 	done
-	wait
+	wait $(jobs -p | grep -vx "$PROGRESS_PID")
 else
 	for tag in $KERNELS; do
 		kv=KVER_$tag
@@ -245,6 +274,9 @@ else
 		boot "$tag"
 	done
 fi
+sleep 6 # the last progress lines
+kill "$PROGRESS_PID" 2>/dev/null
+wait "$PROGRESS_PID" 2>/dev/null
 
 status=0
 for tag in $KERNELS; do

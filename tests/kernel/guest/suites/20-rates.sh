@@ -54,26 +54,32 @@ else
 fi
 echo 0 >"$dev/filter_low_pass_3db_frequency"
 
-# The DRDY rate, from the emulator's drdy counter over 1.5 s inside a capture
-# long enough to hold the window even when the guest starts programs slowly.
-drdy_above() { [ "$(emul_stat drdy)" -gt "$1" ]; }
+# DRDY follows sampling_frequency: in a capture at each rate the chip runs at
+# the DEC_RATE the driver wrote and raises DRDY for every sample it latches
+# while the buffer runs. The measured pulse rate is the host's business (a
+# starved vCPU delivers pulses late): a note here, a figure in make bench.
 for rate in 250 1000; do
-	echo "$rate" >"$dev/sampling_frequency"
-	timeout 60 iio_readdev -T 10000 -s $((rate * 12)) adxc1501 >/dev/null 2>/tmp/rate.err &
-	pid=$!
-	d0=$(emul_stat drdy)
-	wait_for 10 drdy_above "$((d0 + 10))"
-	d0=$(emul_stat drdy)
-	t0=$EPOCHREALTIME
-	nap 1.5
-	d1=$(emul_stat drdy)
-	t1=$EPOCHREALTIME
-	measured=$(awk -v a="$d0" -v b="$d1" -v s="$t0" -v e="$t1" 'BEGIN { printf "%.1f", (b - a) / (e - s) }')
-	note "DRDY at sampling_frequency $rate: $measured Hz"
-	# ±20 %: under software emulation a starved vCPU delivers pulses late.
-	check_near "DRDY rate at $rate Hz" "$rate" "$measured" "$((rate / 5))"
-	kill "$pid" 2>/dev/null
-	wait "$pid" 2>/dev/null
+	CTX="1501@${rate}Hz"
+	sweep_setup "$dev" "$rate"
+	check_eq "DEC_RATE for $rate Hz" "$((4000 / rate - 1))" "$(($(emul_reg DEC_RATE)))"
+	f=/tmp/rate-$rate
+	record_start
+	capture adxc1501 "$rate" "$f.bin"
+	rc=$?
+	record_stop "$f"
+	check_eq "iio_readdev $rate samples" 0 "$rc"
+	# shellcheck disable=SC2046
+	cc_run $(cc_layout 1501) $(cc_record_args "$f") -m drdy "$f.bin"
+	note "chip period median ${CC[rec_period_med_ns]} ns (nominal $((1000000000 / rate)) ns)"
+	nodrdy=0
+	while read -r _ c _ _ fl; do
+		((fl & 1)) || nodrdy=$((nodrdy + 1))
+	done < <(awk -v a="${CC[first_cnt]}" -v b="${CC[last_cnt]}" \
+		'(a <= b && $2 >= a && $2 <= b) || (a > b && ($2 >= a || $2 <= b))' "$f.latch")
+	check_eq "DRDY raised for every sample latched during the capture" 0 "$nodrdy"
+	check_eq "each timestamp in [its DRDY, the next DRDY)" 0 "${CC[rec_ts_bad]}"
 done
+CTX=1501
+emul_defaults
 echo 1000 >"$dev/sampling_frequency"
 detach

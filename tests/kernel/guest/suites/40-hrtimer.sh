@@ -1,8 +1,8 @@
 #!/bin/bash
 # SPDX-License-Identifier: MIT
 # Capture through an hrtimer software trigger (6.12; 6.1 has no IIO software
-# triggers): the driver reads one burst per trigger, so at 200 Hz on a 1 kHz
-# part every sample is a new one and the values still decode.
+# triggers): the driver reads one burst per trigger, with the newest sample,
+# stamped with the trigger's time, judged against the emulator's record.
 . "$(dirname "$0")/../lib.sh"
 
 HRT=/sys/kernel/config/iio/triggers/hrtimer
@@ -33,24 +33,30 @@ else
 	ok "trigger t0 registered"
 	echo 200 >"$trig/sampling_frequency"
 	f=/tmp/cap-hrt.bin
+	record_start
 	if capture adxc1501 600 "$f" -t t0; then
+		record_stop "$f"
 		ok "iio_readdev -t t0 600 samples"
 		# shellcheck disable=SC2046
-		cc_run $(cc_layout 1501) $SWEEP_ARGS "$f"
-		note "samples=${CC[samples]} span=${CC[span]} repeats=${CC[repeats]} ts_step_ns=${CC[ts_step_ns]} wave_maxerr=${CC[wave_maxerr]}"
+		cc_run $(cc_layout 1501) $SWEEP_ARGS $(cc_record_args "$f") -m trigger "$f"
+		# IIO skips a trigger while the previous burst is still being read, and
+		# a starved vCPU fires late ones close together: how many chip samples
+		# lie between two triggers is the host's business (a note). What the
+		# driver controls: one burst per trigger, carrying the newest sample,
+		# stamped with its own trigger's time.
+		note "samples=${CC[samples]} span=${CC[span]} repeats=${CC[repeats]} ts_step_ns=${CC[ts_step_ns]} (nominal 5000000) wave_maxerr=${CC[wave_maxerr]}"
 		check_eq "sample count" 600 "${CC[samples]}"
-		check_eq "no repeated sample" 0 "${CC[repeats]}"
+		check_eq "the emulator's record holds the whole capture" 0 "${CC[rec_wrapped]}"
+		check_eq "every sample is one the chip sent" 0 "${CC[rec_unmatched]}"
+		check_eq "every burst is in the capture" 0 "${CC[rec_missing]}"
+		check_eq "each burst carries the newest latched sample" 0 "${CC[rec_stale]}"
 		check_eq "values decode to the sweep" 0 "${CC[wave_bad]}"
 		check_eq "timestamps monotonic" 0 "${CC[ts_nonmono]}"
-		# The trigger fires every 5 ms; IIO skips a trigger while the previous
-		# burst is still being read, which under software emulation can take
-		# longer than 5 ms. So: the step is a whole number k of periods, and the
-		# chip (at 1 kHz) advanced 5·k samples per captured trigger.
-		k=$(awk -v t="${CC[ts_step_ns]}" 'BEGIN { k = int(t / 5000000 + 0.5); print (k < 1 ? 1 : k) }')
-		note "trigger step: $k period(s) of 5 ms"
-		check_near "timestamp step a whole number of 5 ms periods" "$((k * 5000000))" "${CC[ts_step_ns]}" "$((k * 250000))"
-		check_near "chip samples per trigger (5 per period)" "$((k * 5))" "$(awk -v s="${CC[span]}" -v n="${CC[samples]}" 'BEGIN { print (s - 1) / (n - 1) }')" "$(awk -v k="$k" 'BEGIN { print k * 0.5 }')"
+		check_eq "each timestamp in (the previous burst, its own burst]" 0 "${CC[rec_ts_bad]}"
+		check_eq "DRDY stays off under a foreign trigger" 0 \
+			"$(awk '$5 % 2 == 1' "$f.latch" | wc -l)"
 	else
+		record_stop "$f"
 		not_ok "iio_readdev -t t0 600 samples" "$(tail -n 2 "$f.err" | tr '\n' ' ')"
 	fi
 	# Back to the own trigger before the hrtimer goes.

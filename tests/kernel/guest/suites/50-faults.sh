@@ -16,6 +16,7 @@ fault_during_capture() {
 	local name=$1 file=$2 val=$3 counter=${4:-}
 	local f=/tmp/cap-fault-$file.bin pid
 	counters_snapshot "$dev" c0
+	record_start
 	capture adxc1501 750 "$f" &
 	pid=$!
 	wait_streaming 20 || note "$name: capture not streaming after 20 s"
@@ -30,12 +31,18 @@ fault_during_capture() {
 		not_ok "$name: capture completes" "$(tail -n 2 "$f.err" | tr '\n' ' ')"
 	fi
 	emul_set "$file" 0
+	record_stop "$f"
 	counters_snapshot "$dev" c1
 	# shellcheck disable=SC2046
-	cc_run $(cc_layout 1501) $SWEEP_ARGS -r 250 "$f"
-	note "$name: samples=${CC[samples]} lost=${CC[lost]} gaps=${CC[gaps]} repeats=${CC[repeats]} wave_bad=${CC[wave_bad]}; counters $(for k in "${!c1[@]}"; do printf '%s+%d ' "$k" $((c1[$k] - c0[$k])); done)"
+	cc_run $(cc_layout 1501) $SWEEP_ARGS $(cc_record_args "$f") -m drdy "$f"
+	note "$name: samples=${CC[samples]} lost=${CC[lost]} gaps=${CC[gaps]} repeats=${CC[repeats]} wave_bad=${CC[wave_bad]}; record: faulty bursts ${CC[rec_faulty]}, clean bursts missing ${CC[rec_missing]}, chip overruns ${CC[rec_overrun]}; counters $(for k in "${!c1[@]}"; do printf '%s+%d ' "$k" $((c1[$k] - c0[$k])); done)"
 	check_eq "$name: no corrupted sample passed on" 0 "${CC[wave_bad]}"
 	check_eq "$name: no repeated sample" 0 "${CC[repeats]}"
+	check_eq "$name: every sample is one the chip sent" 0 "${CC[rec_unmatched]}"
+	# Of what the chip sent, only the faulty bursts (and samples the driver
+	# counted as buffer overflows) may be missing.
+	check_eq "$name: every clean burst is in the capture" \
+		"$((c1[buffer_overflows] - c0[buffer_overflows]))" "${CC[rec_missing]}"
 }
 
 emul_defaults
@@ -47,22 +54,17 @@ declare -A c0 c1
 
 fault_during_capture "fault_crc" fault_crc 5
 check_eq "fault_crc: 5 CRC errors counted" 5 "$((c1[crc_errors] - c0[crc_errors]))"
-# At 250 Hz on a quiet host nothing is lost to scheduling: the gap is the
-# faulty bursts (2 % of slack for a busy host).
-check_ge "fault_crc: the 5 faulty bursts missing" 5 "${CC[lost]}"
-check_le "fault_crc: nothing else missing (loss bound of 30-capture)" $((5 + 750 / 20)) "${CC[lost]}"
+check_eq "fault_crc: the 5 corrupted bursts are the ones missing" 5 "${CC[rec_faulty]}"
 
 # The part's NOK shows in the state vector and in the burst's STATUS word.
 fault_during_capture "fault_sv_nok" fault_sv_nok 1 sv_errors+status_errors
 nok=$((c1[sv_errors] - c0[sv_errors] + c1[status_errors] - c0[status_errors]))
 check_ge "fault_sv_nok: counted" 5 "$nok"
 check_eq "fault_sv_nok: capture resumes after the fault" 750 "${CC[samples]}"
-check_ge "fault_sv_nok: faulty bursts missing" "$nok" "${CC[lost]}"
+check_eq "fault_sv_nok: every faulty burst counted, none passed on" "${CC[rec_faulty]}" "$nok"
 
 fault_during_capture "fault_spi_error" fault_spi_error 3
-check_ge "fault_spi_error during capture: counted" 1 "$((c1[spi_errors] - c0[spi_errors]))"
-check_ge "fault_spi_error during capture: all 3 counted" 3 "$((c1[spi_errors] - c0[spi_errors]))"
-check_le "fault_spi_error during capture: the 3 samples and the loss bound" $((3 + 750 / 20)) "${CC[lost]}"
+check_eq "fault_spi_error during capture: exactly 3 counted" 3 "$((c1[spi_errors] - c0[spi_errors]))"
 
 emul_defaults
 counters_snapshot "$dev" c0
@@ -81,6 +83,8 @@ check_ge "fault_spi_error: direct read error counted" 1 "$((c1[spi_errors] - c0[
 sweep_setup "$dev" 250
 fault_during_capture "fault_drop_drdy" fault_drop_drdy 3
 check_ge "fault_drop_drdy: counter gap counted" 1 "$((c1[counter_gaps] - c0[counter_gaps]))"
+dropped=$(awk '$5 == 2' "/tmp/cap-fault-fault_drop_drdy.bin.latch" | wc -l)
+check_eq "fault_drop_drdy: the emulator dropped 3 pulses" 3 "$dropped"
 check_ge "fault_drop_drdy: 3 samples missing" 3 "${CC[lost]}"
 
 # Probe failures.
