@@ -166,6 +166,7 @@ enum adxc1500_counter {
 	ADXC1500_CNT_STATUS,
 	ADXC1500_CNT_GAPS,
 	ADXC1500_CNT_SAMPLES,
+	ADXC1500_CNT_OVERFLOWS,
 	ADXC1500_CNT_NUM,
 };
 
@@ -177,6 +178,7 @@ static const char * const adxc1500_counter_names[ADXC1500_CNT_NUM] = {
 	[ADXC1500_CNT_STATUS] = "status_errors",
 	[ADXC1500_CNT_GAPS] = "counter_gaps",
 	[ADXC1500_CNT_SAMPLES] = "samples",
+	[ADXC1500_CNT_OVERFLOWS] = "buffer_overflows",
 };
 
 /**
@@ -225,6 +227,9 @@ struct adxc1500_chip_info {
 	u32 max_spi_hz;
 };
 
+/* DRDY timestamps kept for the trigger handler, see adxc1500_sample_time() */
+#define ADXC1500_DRDY_RING			4
+
 /**
  * struct adxc1500_state - driver state, in iio_priv()
  * @spi:		the device
@@ -242,6 +247,11 @@ struct adxc1500_chip_info {
  * @last_cntr:		DATA_CNTR of the last good burst; the trigger handler
  *			is its only user and never runs concurrently with itself
  * @cntr_valid:		@last_cntr holds a value of this buffer session
+ * @drdy_seq:		DRDY interrupts seen, written by the hard handler only
+ * @drdy_ts:		their timestamps, by @drdy_seq modulo the ring size
+ * @cntr_seq_off:	DATA_CNTR minus @drdy_seq (mod 2^16), learnt from a
+ *			burst no DRDY overlapped; trigger handler only
+ * @cntr_seq_valid:	@cntr_seq_off holds a value of this buffer session
  * @counters:		error and sample counters, read through debugfs
  * @reg_xfer:		register access: command frame, then two NOP frames
  * @burst_xfer:		burst: command frame, then the 16-byte answer
@@ -268,6 +278,10 @@ struct adxc1500_state {
 	s16 bias[ADXC1500_NUM_BIAS];
 	u16 last_cntr;
 	bool cntr_valid;
+	atomic_t drdy_seq;
+	s64 drdy_ts[ADXC1500_DRDY_RING];
+	u16 cntr_seq_off;
+	bool cntr_seq_valid;
 	atomic_long_t counters[ADXC1500_CNT_NUM];
 	struct spi_transfer reg_xfer[3];
 	struct spi_transfer burst_xfer[2];
@@ -1097,18 +1111,78 @@ static void adxc1500_burst_fault(struct adxc1500_state *st, u16 status)
 	adxc1500_read_status(st, &latched);
 }
 
+/*
+ * DRDY, hard interrupt context: stamp it, then start the trigger. IIO skips
+ * the trigger while the previous sample is still being read, so the stamp is
+ * kept here for every DRDY, not only for those that start the handler.
+ */
+static irqreturn_t adxc1500_drdy_irq(int irq, void *data)
+{
+	struct iio_dev *indio_dev = data;
+	struct adxc1500_state *st = iio_priv(indio_dev);
+	unsigned int seq = atomic_read(&st->drdy_seq) + 1;
+
+	WRITE_ONCE(st->drdy_ts[seq % ADXC1500_DRDY_RING],
+		   iio_get_time_ns(indio_dev));
+	atomic_set_release(&st->drdy_seq, seq);
+	iio_trigger_poll(st->trig);
+
+	return IRQ_HANDLED;
+}
+
+/*
+ * The time of the sample a burst brought is the DRDY of that sample. The one
+ * that started the handler (pf->timestamp) belongs to an older sample when
+ * the handler ran a period late. No DRDY during the burst: the sample is the
+ * last DRDY's. One or more during it: DATA_CNTR, against the counter-to-DRDY
+ * offset learnt from a burst without overlap, says which. Otherwise (another
+ * trigger, or no offset yet) the trigger's time is all there is.
+ */
+static s64 adxc1500_sample_time(struct adxc1500_state *st,
+				unsigned int seq_before, unsigned int seq_after,
+				u16 cntr, s64 trigger_ts)
+{
+	unsigned int seq;
+	u16 d;
+
+	if (seq_after == seq_before) {
+		if (!seq_before)
+			return trigger_ts;
+		st->cntr_seq_off = cntr - (u16)seq_before;
+		st->cntr_seq_valid = true;
+		seq = seq_before;
+	} else {
+		if (!st->cntr_seq_valid)
+			return trigger_ts;
+		d = (u16)(cntr - st->cntr_seq_off) - (u16)seq_before;
+		if (d > seq_after - seq_before)
+			return trigger_ts;
+		seq = seq_before + d;
+	}
+	/* the slot may be rewritten by now */
+	if (seq_after - seq >= ADXC1500_DRDY_RING - 1)
+		return trigger_ts;
+
+	return READ_ONCE(st->drdy_ts[seq % ADXC1500_DRDY_RING]);
+}
+
 static irqreturn_t adxc1500_trigger_handler(int irq, void *p)
 {
 	struct iio_poll_func *pf = p;
 	struct iio_dev *indio_dev = pf->indio_dev;
 	struct adxc1500_state *st = iio_priv(indio_dev);
+	bool own = iio_trigger_using_own(indio_dev);
 	const struct iio_chan_spec *chan;
+	unsigned int seq_before, seq_after;
 	u16 crc, status, cntr;
 	unsigned int i, n = 0;
+	s64 ts;
 	u32 frame;
 	int ret;
 
+	seq_before = atomic_read_acquire(&st->drdy_seq);
 	ret = spi_sync(st->spi, &st->burst_msg);
+	seq_after = atomic_read_acquire(&st->drdy_seq);
 	if (ret) {
 		adxc1500_count(st, ADXC1500_CNT_SPI);
 		dev_warn_ratelimited(&st->spi->dev, "burst failed: %d\n", ret);
@@ -1132,6 +1206,8 @@ static irqreturn_t adxc1500_trigger_handler(int irq, void *p)
 		adxc1500_count(st, ADXC1500_CNT_GAPS);
 	st->last_cntr = cntr;
 	st->cntr_valid = true;
+	ts = own ? adxc1500_sample_time(st, seq_before, seq_after, cntr,
+					pf->timestamp) : pf->timestamp;
 
 	/*
 	 * The command frame brought the answer to the frame before it: its
@@ -1160,9 +1236,12 @@ static irqreturn_t adxc1500_trigger_handler(int irq, void *p)
 		st->scan[n++] = st->burst_rx[adxc1500_burst_word_of_scan[chan->scan_index]];
 	}
 
-	adxc1500_push_to_buffers_with_ts(indio_dev, st->scan, sizeof(st->scan),
-					 pf->timestamp);
-	adxc1500_count(st, ADXC1500_CNT_SAMPLES);
+	/* A full buffer (a reader that fell behind) loses the sample: count it */
+	if (adxc1500_push_to_buffers_with_ts(indio_dev, st->scan,
+					     sizeof(st->scan), ts))
+		adxc1500_count(st, ADXC1500_CNT_OVERFLOWS);
+	else
+		adxc1500_count(st, ADXC1500_CNT_SAMPLES);
 out:
 	iio_trigger_notify_done(indio_dev->trig);
 
@@ -1179,6 +1258,7 @@ static int adxc1500_buffer_preenable(struct iio_dev *indio_dev)
 	struct adxc1500_state *st = iio_priv(indio_dev);
 
 	st->cntr_valid = false;
+	st->cntr_seq_valid = false;
 
 	return 0;
 }
@@ -1238,8 +1318,8 @@ static int adxc1500_trigger_setup(struct iio_dev *indio_dev, int irq)
 	iio_trigger_set_drvdata(st->trig, st);
 
 	/* The flags come from the firmware's interrupt description */
-	ret = devm_request_irq(dev, irq, iio_trigger_generic_data_rdy_poll, 0,
-			       indio_dev->name, st->trig);
+	ret = devm_request_irq(dev, irq, adxc1500_drdy_irq, 0,
+			       indio_dev->name, indio_dev);
 	if (ret)
 		return dev_err_probe(dev, ret, "failed to request DRDY irq %d\n",
 				     irq);
