@@ -251,6 +251,9 @@ sweep_setup() { # sweep_setup DEVDIR RATE
 	emul_set sweep_amplitude_mdeg 20000
 	emul_set sweep_period 2000
 	emul_set waveform sweep
+	# The emulator's record is in CLOCK_MONOTONIC (ktime_get); IIO's default
+	# is CLOCK_REALTIME.
+	echo monotonic >"$1/current_timestamp_clock"
 	echo 0 >"$1/filter_low_pass_3db_frequency"
 	echo "$2" >"$1/sampling_frequency"
 }

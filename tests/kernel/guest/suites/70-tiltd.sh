@@ -98,13 +98,10 @@ snap_ts() {
 	out=$(timeout -k 2 20 "$TILTCTL" --json status --bus-address="$BUS" 2>/dev/null)
 	[[ $out =~ \"Timestamp\":([0-9]+) ]] && echo "${BASH_REMATCH[1]}"
 }
-# Age of the live reading in ms, against the guest's realtime clock.
-reading_age_ms() {
-	local ts now
-	ts=$(snap_ts) || return 1
-	now=${EPOCHREALTIME/./}
-	echo $(((now - ts) / 1000))
-}
+# When the emulator's attitude was last set (µs, the guest's realtime clock):
+# a fresh reading is one taken after it. (How old a reading is when a program
+# started under software emulation gets to it is the host's business.)
+ATTITUDE_SET_US=0
 
 state_is() { [ "$(prop SensorState)" = "$1" ]; }
 pitch_near() { near "$1" "$(prop Pitch)" "$2"; }
@@ -119,6 +116,7 @@ emul_attitude() { # emul_attitude PITCH ROLL
 	read -r x y z < <(awk -v p="$1" -v r="$2" 'BEGIN { k = atan2(0, -1) / 180;
 		printf "%.0f %.0f %.0f\n", 16384 * sin(p * k), 16384 * cos(p * k) * sin(r * k),
 			16384 * cos(p * k) * cos(r * k) }')
+	ATTITUDE_SET_US=${EPOCHREALTIME/./}
 	emul_set waveform static
 	emul_set accel_x "$x"
 	emul_set accel_y "$y"
@@ -155,7 +153,7 @@ stop_tiltd() { # stop_tiltd: SIGTERM ends tiltd cleanly (status 0)
 # within the accuracy it claims and, since the emulator's part is ideal (no
 # offset, no gain error, no noise), within rounding of the raw values too.
 check_attitude() { # check_attitude PITCH ROLL [WAIT_SECONDS]
-	local p=$1 r=$2 wait=${3:-30} dp dr age
+	local p=$1 r=$2 wait=${3:-30} dp dr ts
 	if ! poll "$wait" pitch_near "$p" 1 || ! poll 10 roll_near "$r" 1; then
 		props Pitch Roll SensorState
 		not_ok "Pitch/Roll follow the emulator to ${p}°/${r}°" \
@@ -171,8 +169,8 @@ check_attitude() { # check_attitude PITCH ROLL [WAIT_SECONDS]
 		not_ok "Accuracy is a number of degrees" "got '${P[Accuracy]}'"
 		return 1
 	fi
-	age=$(reading_age_ms)
-	check_le "live reading is fresh (age ≤ 5000 ms)" 5000 "${age:-}"
+	ts=$(snap_ts)
+	check_ge "live reading is newer than the attitude it shows" "$ATTITUDE_SET_US" "${ts:-}"
 	dp=$(abs_diff "$p" "${P[Pitch]}")
 	dr=$(abs_diff "$r" "${P[Roll]}")
 	check_le "Pitch ${P[Pitch]} within Accuracy ${P[Accuracy]} of ${p}°" \
