@@ -1,15 +1,19 @@
 # SPDX-License-Identifier: MIT
 # tilt — the root Makefile drives CMake (userspace, C++20) and Kbuild (driver).
 #
-#   make deps         install the Debian packages the project needs (idempotent)
+#   make deps         install every Debian package any target needs (idempotent)
 #   make              build userspace into build/bin/ and the driver module
 #   make test         every test: unit, D-Bus integration, driver lint, driver in QEMU (6.1, 6.12)
 #   make lint-driver  checkpatch --strict, W=1, sparse on 6.1 and 6.12; dt-schema checks
-#   make test-unit    GoogleTest suites through CTest
+#   make test-unit    GoogleTest suites and the CLI cases through CTest
+#   make test-dbus    tiltd on a private bus, real clients, the system integration files
 #   make test-kernel  the driver's tests inside real kernels under QEMU
 #   make demo         the main job, on the simulated sensor
-#   make bench        accuracy Monte Carlo and performance figures
+#   make bench        accuracy Monte Carlo and performance figures (printed, never asserted)
 #   make install      DESTDIR=... PREFIX=/usr
+#
+# Each target installs only the package sets it uses (scripts/deps.sh): make,
+# make demo and make test-unit need only the userspace set.
 
 BUILD   ?= build
 PREFIX  ?= /usr
@@ -23,19 +27,21 @@ CMAKE_FLAGS ?=
 all: userspace driver
 
 deps:
-	@bash scripts/deps.sh
+	@bash scripts/deps.sh all
 
 $(BUILD)/CMakeCache.txt:
-	@bash scripts/deps.sh
+	@bash scripts/deps.sh userspace
 	cmake -S . -B $(BUILD) -DCMAKE_INSTALL_PREFIX=$(PREFIX) $(CMAKE_FLAGS)
 
 configure: $(BUILD)/CMakeCache.txt
 
 userspace: configure
+	@bash scripts/deps.sh userspace
 	cmake --build $(BUILD) -j $(JOBS)
 
 driver:
-	@bash scripts/deps.sh
+	@bash scripts/deps.sh kernel
+	bash scripts/kernels.sh headers >/dev/null
 	$(MAKE) -C driver
 
 test: deps
@@ -47,16 +53,19 @@ test: deps
 	echo "make test: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
 
 test-unit: userspace
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE 'dbus'
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test-dbus: userspace
-	@if [ -f tests/dbus/run.sh ]; then bash tests/dbus/run.sh $(BUILD); else echo "test-dbus: no D-Bus tests yet"; fi
+	@bash scripts/deps.sh dbus
+	bash tests/dbus/run.sh $(BUILD)
 
 test-kernel: userspace
-	@if [ -f tests/kernel/vm/run.sh ]; then bash tests/kernel/vm/run.sh; else echo "test-kernel: no kernel tests yet"; fi
+	@bash scripts/deps.sh kernel
+	bash tests/kernel/vm/run.sh
 
 # checkpatch --strict, W=1 and sparse against 6.1 and 6.12; the DT binding and overlay.
-lint-driver: deps
+lint-driver:
+	@bash scripts/deps.sh kernel
 	bash scripts/kernels.sh headers >/dev/null
 	$(MAKE) -C driver lint dt-check
 	$(MAKE) -C tests/kernel/emulator lint CHECKPATCH=/var/tmp/tilt-checkpatch/scripts/checkpatch.pl
@@ -65,6 +74,7 @@ demo: userspace
 	@bash scripts/demo.sh $(BUILD)
 
 bench: userspace
+	@bash scripts/deps.sh bench
 	@bash scripts/bench.sh $(BUILD)
 
 install: userspace

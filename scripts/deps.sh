@@ -1,47 +1,67 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Install every Debian 12 package tilt needs to build, test, demo and bench.
+# Install the Debian 12 packages a make target needs, and only those.
+#
+#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, bench, kernel, all
+#
+#   userspace  build libtilt, tiltd, tiltctl; run the unit tests and make demo
+#   dbus       the D-Bus integration tests (make test-dbus)
+#   bench      make bench (callgrind)
+#   kernel     the driver: build, lint and the tests inside QEMU (make driver,
+#              make lint-driver, make test-kernel)
+#
 # Idempotent: only packages that are missing are installed, and they are named.
+# Installing needs root (or sudo); without it the missing packages are listed
+# and the script fails, so a target never runs half-equipped. The README says
+# why each package is here.
 set -euo pipefail
 
-PKGS=(
-	# build
-	build-essential cmake pkg-config
-	# libtilt / tiltd / tiltctl
-	libiio-dev libiio-utils iiod
-	libgpiod-dev gpiod
-	libsystemd-dev
-	nlohmann-json3-dev libcli11-dev libinih-dev zlib1g-dev
-	# scripts: JSON checks in tests and the demo
-	python3
-	# unit tests and benchmarks
-	libgtest-dev libgmock-dev libbenchmark-dev valgrind
-	# D-Bus integration tests: a private bus, real clients
-	dbus-daemon dbus-bin libglib2.0-bin systemd
-	# driver: kernel build, lint, device tree
-	linux-headers-amd64 linux-source sparse
-	device-tree-compiler dt-schema
-	# driver tests in real kernels under QEMU
-	qemu-system-x86 busybox-static cpio gzip xz-utils kmod
-	# pahole: the 6.12 headers (CONFIG_DEBUG_INFO_BTF_MODULES) run it for every module
-	dwarves
+declare -A SETS=(
+	[userspace]="build-essential cmake pkg-config
+		libiio-dev libgpiod-dev libsystemd-dev
+		nlohmann-json3-dev libcli11-dev libinih-dev zlib1g-dev
+		libgtest-dev libgmock-dev libbenchmark-dev python3 dbus-daemon"
+	[dbus]="dbus-daemon dbus-bin libglib2.0-bin systemd"
+	[bench]="valgrind"
+	[kernel]="linux-headers-amd64 linux-source sparse dwarves
+		device-tree-compiler dt-schema
+		qemu-system-x86 busybox-static cpio gzip xz-utils kmod
+		libiio-utils iiod gpiod"
 )
 
+want=("$@")
+[ ${#want[@]} -gt 0 ] || want=(userspace)
+[ "${want[0]}" = all ] && want=(userspace dbus bench kernel)
+
+PKGS=()
+for set in "${want[@]}"; do
+	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus bench kernel all)" >&2; exit 2; }
+	# shellcheck disable=SC2206 # the sets are word lists
+	PKGS+=(${SETS[$set]})
+done
+
 missing=()
-for p in "${PKGS[@]}"; do
+for p in $(printf '%s\n' "${PKGS[@]}" | sort -u); do
 	if ! dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null | grep -qx installed; then
 		missing+=("$p")
 	fi
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
-	echo "deps: all ${#PKGS[@]} packages present"
+	echo "deps: ${want[*]}: all present"
 	exit 0
 fi
 
-echo "deps: installing ${missing[*]}"
 SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO=sudo
+if [ "$(id -u)" -ne 0 ]; then
+	if command -v sudo >/dev/null && sudo -n true 2>/dev/null; then
+		SUDO=sudo
+	else
+		echo "deps: ${want[*]}: missing ${missing[*]}; installing them needs root (run 'sudo make deps')" >&2
+		exit 1
+	fi
+fi
+echo "deps: ${want[*]}: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

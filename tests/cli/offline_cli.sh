@@ -221,6 +221,11 @@ case_replay_errors() {
 	expect_rc 1 "unwritable output" -- tc replay "$work/m.csv" -o "$work/no/dir/r.csv"
 }
 
+# A misnamed case is a failure, not a pass with "command not found".
+if [ "$(type -t "case_$CASE")" != function ]; then
+	echo "offline_cli.sh: no case '$CASE' (cases: $(declare -F | awk '$3 ~ /^case_/ { printf "%s ", substr($3, 6) }'))" >&2
+	exit 2
+fi
 "case_$CASE"
 if [ "$failures" -ne 0 ]; then
 	echo "$CASE: $failures check(s) failed"
