@@ -149,7 +149,7 @@ static long stat_get(const char *key)
 	return -1;
 }
 
-/* The link of shared/docs/adxc150x.md §1 */
+/* The link layer of docs/chip.md */
 static uint8_t crc4(uint32_t v)
 {
 	uint8_t c = 0xA;
