@@ -204,6 +204,11 @@ judge() { # judge <tag>
 		echo "$bad" | head -n 40 | sed "s/^/  [$kver] /"
 	fi
 
+	# The host's share of the timing: printed, never asserted.
+	if [ -s "$res/result.txt" ]; then
+		grep -aE '^# (20-rates|30-capture)\[.*(IRQ latency|chip period)' "$res/result.txt" |
+			sed "s/^# /  [$kver] timing (not asserted): /"
+	fi
 	TOTAL_PASS=$((TOTAL_PASS + pass))
 	TOTAL_FAIL=$((TOTAL_FAIL + nfail))
 	local verdict=PASS
