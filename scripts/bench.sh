@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # make bench: the accuracy Monte Carlo and the performance figures. Measures and
-# prints; the targets are printed beside the figures, never asserted in tests.
+# prints each figure beside its target with "met" or "NOT MET"; a missed target
+# never changes the exit status (wall-clock figures are not test assertions).
 #   scripts/bench.sh BUILD_DIR
+# Environment: TILT_BENCH_PARTS (Monte Carlo parts, default 1000),
+# TILT_BENCH_TILTD_SECONDS (tiltd measuring window, default 30).
 set -euo pipefail
 
 BUILD=$(cd "${1:-build}" && pwd)
@@ -63,7 +66,7 @@ per_sample() { # READ_EVERY
 if command -v valgrind >/dev/null; then
 	ips_read=$(per_sample 100)
 	ips_push=$(per_sample 0)
-	echo "instructions per sample: $ips_read (target < 200)   [push, and a reading every 100th sample as tiltd at 10 Hz]"
+	echo "instructions per sample: $ips_read, target < 200: $( [ "$ips_read" -lt 200 ] && echo met || echo 'NOT MET')   [push, and a reading every 100th sample as tiltd at 10 Hz]"
 	echo "instructions per sample: $ips_push (push only)"
 	summary_rows+=("instructions per sample, push + reading every 100th|$ips_read|< 200|$( [ "$ips_read" -lt 200 ] && echo met || echo 'NOT MET')")
 	summary_rows+=("instructions per sample, push only|$ips_push|-|-")
@@ -96,29 +99,47 @@ for _ in $(seq 50); do [ -S "$work/bus" ] && break; sleep 0.1; done
 "$BIN/tiltd" --config=/dev/null --bus-address="unix:path=$work/bus" --backend=dummy \
 	--sample-rate=1000 --state-dir="$work/state" --log=stderr >"$work/tiltd.log" 2>&1 &
 TILTD_PID=$!
-secs=${TILT_BENCH_TILTD_SECONDS:-20}
+secs=${TILT_BENCH_TILTD_SECONDS:-30}
 sleep 2 # start-up (bus name, first readings) is not the steady state
 if ! kill -0 "$TILTD_PID" 2>/dev/null; then
 	echo "tiltd exited:"; sed 's/^/  /' "$work/tiltd.log"; TILTD_PID=; exit 1
 fi
+# CPU time in nanoseconds: the first field of schedstat, summed over tiltd's
+# threads. utime/stime of /proc/PID/stat count 10 ms clock ticks, far too
+# coarse for a process that runs a few milliseconds per second.
+cpu_ns() {
+	local f v _ t=0
+	for f in /proc/"$TILTD_PID"/task/*/schedstat; do
+		read -r v _ <"$f" 2>/dev/null || continue
+		t=$((t + v))
+	done
+	echo "$t"
+}
+threads() { ls /proc/"$TILTD_PID"/task | wc -l; }
 ticks() { awk '{ print $14 + $15 }' "/proc/$TILTD_PID/stat"; } # utime + stime
-hz=$(getconf CLK_TCK)
-t0=$(ticks); w0=$(date +%s.%N)
+n0=$(threads); c0=$(cpu_ns); k0=$(ticks); w0=$(date +%s%N)
 sleep "$secs"
-t1=$(ticks); w1=$(date +%s.%N)
+c1=$(cpu_ns); k1=$(ticks); w1=$(date +%s%N); n1=$(threads)
+hz=$(getconf CLK_TCK)
 rss=$(awk '/^VmRSS/ { print $2 }' "/proc/$TILTD_PID/status")
 hwm=$(awk '/^VmHWM/ { print $2 }' "/proc/$TILTD_PID/status")
 anon=$(awk '/^RssAnon/ { print $2 }' "/proc/$TILTD_PID/status")
 file=$(awk '/^RssFile/ { print $2 }' "/proc/$TILTD_PID/status")
-read -r cpu_pct hwm_mb < <(awk -v t0="$t0" -v t1="$t1" -v w0="$w0" -v w1="$w1" -v hz="$hz" \
-	-v hwm="$hwm" 'BEGIN { printf "%.3f %.2f\n", 100 * (t1 - t0) / hz / (w1 - w0), hwm / 1024 }')
-summary_rows+=("tiltd CPU at 1 kHz, % of one core|$cpu_pct|< 0.2|$(awk -v v="$cpu_pct" 'BEGIN { print (v < 0.2 ? "met" : "NOT MET") }')")
-summary_rows+=("tiltd memory VmHWM, MB|$hwm_mb|< 4|$(awk -v v="$hwm_mb" 'BEGIN { print (v < 4 ? "met" : "NOT MET") }')")
-awk -v t0="$t0" -v t1="$t1" -v w0="$w0" -v w1="$w1" -v hz="$hz" -v rss="$rss" -v hwm="$hwm" \
-	-v anon="$anon" -v file="$file" 'BEGIN {
-	cpu = (t1 - t0) / hz
-	printf "CPU: %.3f s in %.1f s = %.3f %% of one core (target < 0.2 %%; clock tick %d ms)\n",
-		cpu, w1 - w0, 100 * cpu / (w1 - w0), 1000 / hz
-	printf "memory: VmRSS %.2f MB, VmHWM %.2f MB (target < 4 MB); of it RssAnon %.2f MB, RssFile %.2f MB (shared libraries)\n",
-		rss / 1024, hwm / 1024, anon / 1024, file / 1024
+read -r cpu_pct hwm_mb < <(awk -v c0="$c0" -v c1="$c1" -v w0="$w0" -v w1="$w1" \
+	-v hwm="$hwm" 'BEGIN { printf "%.3f %.2f\n", 100 * (c1 - c0) / (w1 - w0), hwm / 1024 }')
+cpu_status=$(awk -v v="$cpu_pct" 'BEGIN { print (v < 0.2 ? "met" : "NOT MET") }')
+hwm_status=$(awk -v v="$hwm_mb" 'BEGIN { print (v < 4 ? "met" : "NOT MET") }')
+summary_rows+=("tiltd CPU at 1 kHz, % of one core (schedstat, ${secs} s)|$cpu_pct|< 0.2|$cpu_status")
+summary_rows+=("tiltd memory VmHWM, MB|$hwm_mb|< 4|$hwm_status")
+awk -v c0="$c0" -v c1="$c1" -v w0="$w0" -v w1="$w1" -v k0="$k0" -v k1="$k1" -v hz="$hz" \
+	-v n0="$n0" -v n1="$n1" -v st="$cpu_status" 'BEGIN {
+	cpu = (c1 - c0) / 1e9; wall = (w1 - w0) / 1e9
+	printf "CPU: %.4f s on CPU in %.1f s = %.3f %% of one core, target < 0.2 %%: %s\n",
+		cpu, wall, 100 * cpu / wall, st
+	printf "     (schedstat ns summed over %d thread(s) at start, %d at end; for comparison utime+stime counted %d clock ticks of %d ms)\n",
+		n0, n1, k1 - k0, 1000 / hz
+}'
+awk -v rss="$rss" -v hwm="$hwm" -v anon="$anon" -v file="$file" -v st="$hwm_status" 'BEGIN {
+	printf "memory: VmRSS %.2f MB, VmHWM %.2f MB, target < 4 MB: %s; of it RssAnon %.2f MB, RssFile %.2f MB (shared libraries)\n",
+		rss / 1024, hwm / 1024, st, anon / 1024, file / 1024
 }'
