@@ -96,7 +96,8 @@ CONF
 dbus-daemon --config-file="$work/bus.conf" --nofork --nopidfile >"$work/dbus.log" 2>&1 &
 BUS_PID=$!
 for _ in $(seq 50); do [ -S "$work/bus" ] && break; sleep 0.1; done
-"$BIN/tiltd" --config=/dev/null --bus-address="unix:path=$work/bus" --backend=dummy \
+: >"$work/tiltd.conf" # an empty configuration: every setting at its default
+"$BIN/tiltd" --config="$work/tiltd.conf" --bus-address="unix:path=$work/bus" --backend=dummy \
 	--sample-rate=1000 --state-dir="$work/state" --log=stderr >"$work/tiltd.log" 2>&1 &
 TILTD_PID=$!
 secs=${TILT_BENCH_TILTD_SECONDS:-30}
