@@ -2,7 +2,7 @@
 # tilt — the root Makefile drives CMake (userspace, C++20) and Kbuild (driver).
 #
 #   make deps         install every Debian package any target needs (idempotent)
-#   make              build userspace into build/bin/ and the driver module
+#   make              build userspace into build/bin/ (and the driver, where kernel headers are installed)
 #   make test         every test: unit, D-Bus integration, driver lint, driver in QEMU (6.1, 6.12)
 #   make lint-driver  checkpatch --strict, W=1, sparse on 6.1 and 6.12; dt-schema checks
 #   make test-unit    GoogleTest suites and the CLI cases through CTest
@@ -24,7 +24,11 @@ CMAKE_FLAGS ?=
 .PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel \
         lint-driver demo bench install clean
 
-all: userspace driver
+# The driver is built too when this machine already has kernel headers;
+# `make driver` installs them (the kernel package set) and builds it.
+all: userspace
+	@if [ -d /lib/modules/$$(uname -r)/build ]; then $(MAKE) --no-print-directory -C driver; \
+	else echo "make: driver not built: no kernel headers for $$(uname -r) (make driver installs them)"; fi
 
 deps:
 	@bash scripts/deps.sh all
