@@ -17,10 +17,12 @@ void log_set_target(log_target t);
 // Messages above this priority (LOG_DEBUG is 7) are dropped; default LOG_INFO.
 void log_set_max_priority(int priority);
 
-// An extra journal field, e.g. {"TILT_SENSOR", "adxc1501 1234"}.
+// An extra journal field, e.g. {"TILT_SENSOR", "adxc1501 1234"}. It owns its
+// text: fields are built from temporaries (path.string()) that are gone by the
+// time the message is written.
 struct log_field {
-	std::string_view name;
-	std::string_view value;
+	std::string name;
+	std::string value;
 };
 
 void log_message(int priority, std::string_view message, const log_field *fields = nullptr,

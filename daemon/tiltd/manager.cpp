@@ -639,6 +639,7 @@ void manager::start_capture(const std::string &position, unsigned samples, messa
 void manager::finish_capture()
 {
 	if (capture_->state() == tilt::capture_state::failed) {
+		// A copy: fail_capture() destroys the session that owns the text.
 		fail_capture(error_not_stationary, capture_->failure());
 		return;
 	}
@@ -665,7 +666,7 @@ void manager::finish_capture()
 		log_warning("Failed to reply to Capture: " + errno_text(ret) + ", ignoring");
 }
 
-void manager::fail_capture(const char *error_name, const std::string &message)
+void manager::fail_capture(const char *error_name, std::string message)
 {
 	message_ptr reply = std::move(capture_reply_);
 	const std::string name = capture_ ? capture_->position_name() : "";

@@ -110,7 +110,7 @@ private:
 	void publish_reading();
 	void mark(std::uint32_t props);
 	void finish_capture();
-	void fail_capture(const char *error_name, const std::string &message);
+	void fail_capture(const char *error_name, std::string message);
 	void start_capture(const std::string &position, unsigned samples, message_ptr reply_to);
 	void button_zero_calibration(const tilt::capture_result &level);
 	void save_and_apply(const tilt::calibration &cal);

@@ -108,7 +108,9 @@ start_tiltd() {
 	STATE=$work/state
 	tiltd_runs=$((tiltd_runs + 1))
 	local log=$work/tiltd.$tiltd_runs.log
-	"$tiltd_bin" --config=/dev/null --bus-address="$ADDR" --backend=dummy \
+	# An empty configuration file: the command line says everything.
+	: >"$work/tiltd.conf"
+	"$tiltd_bin" --config="$work/tiltd.conf" --bus-address="$ADDR" --backend=dummy \
 		--dummy-scenario="$1" --state-dir="$STATE" --log=stderr "${@:2}" >"$log" 2>&1 &
 	TILTD_PID=$!
 	local i
@@ -191,6 +193,18 @@ gdbus_error_is() {
 		return 1
 	fi
 	grep -q "GDBus.Error:$want:" <<<"$out" || { echo "$out"; return 1; }
+}
+# The reply to a capture on a vibrating part (--capture-timeout=2): the named
+# error with the capture's own reason, well within gdbus's 20 s.
+capture_fails_for_motion() {
+	local out
+	if out=$(gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 --object-path /org/tiltd/Tilt1 \
+		--timeout 20 --method org.tiltd.Tilt1.Calibration.Capture level 100 2>&1); then
+		echo "succeeded: $out"
+		return 1
+	fi
+	grep -q "GDBus.Error:org.tiltd.Error.NotStationary: capture at level failed: the part kept moving for 2 s" \
+		<<<"$out" || { echo "$out"; return 1; }
 }
 gdbus_error_is_as_nobody() {
 	local want=$1 method=$2

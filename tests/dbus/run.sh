@@ -92,6 +92,16 @@ check "tiltctl's message names the D-Bus error" \
 check_rc "tiltctl cal commit with nothing pending: exit 1" 1 \
 	"$TILTCTL" cal commit --bus-address="$ADDR"
 
+echo "== a capture that fails for motion replies NotStationary"
+stop_tiltd
+start_tiltd pitch=5,vibration=0.3@30 --capture-timeout=2 || fail "tiltd starts on a vibrating part"
+check "Capture level 100 on a part that keeps moving → org.tiltd.Error.NotStationary naming the motion" \
+	capture_fails_for_motion
+check "tiltd still serves after the failed capture" \
+	bash -c "'$TILTCTL' get SensorState --bus-address='$ADDR' | grep -qx running"
+stop_tiltd
+start_tiltd pitch=5,roll=-3 || fail "tiltd restarts on a still part"
+
 echo "== policy: an unprivileged caller (nobody)"
 check "nobody may read Pitch" as_nobody gdbus call --address "$ADDR" --dest org.tiltd.Tilt1 \
 	--object-path /org/tiltd/Tilt1 --method org.freedesktop.DBus.Properties.Get org.tiltd.Tilt1 Pitch
