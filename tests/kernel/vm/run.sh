@@ -242,8 +242,9 @@ done
 # check, as the guests write them into their result files.
 progress() { # progress TAG... (runs until killed)
 	local -A seen=()
-	local tag kv res line n
-	while :; do
+	local tag kv res line n parent=$$
+	# Ends with the run, however the run ends.
+	while kill -0 "$parent" 2>/dev/null; do
 		for tag in "$@"; do
 			kv=KVER_$tag
 			res=$OUT_BASE/${!kv}/results/result.txt
@@ -263,8 +264,9 @@ progress() { # progress TAG... (runs until killed)
 	done
 }
 
-progress $KERNELS &
+progress $KERNELS 8>&- &
 PROGRESS_PID=$!
+trap 'kill "$PROGRESS_PID" 2>/dev/null' EXIT
 if [ "${TILT_VM_PARALLEL:-1}" = 1 ]; then
 	for tag in $KERNELS; do
 		kv=KVER_$tag
