@@ -579,6 +579,7 @@ void iio_backend::impl::configure()
 	info.has_gyro = anglvel.present();
 	info.has_temperature = temp.present();
 	info.sample_rate_hz = rate;
+	info.mount = mount;
 
 	batch = opts.batch;
 	if (batch == 0)

@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "tilt/calibration.hpp"
 #include "tilt/sample.hpp"
 
 namespace tilt {
@@ -21,6 +22,9 @@ struct sensor_info {
 	bool has_gyro = true;
 	bool has_temperature = true;
 	double sample_rate_hz = 0.0; // 0 when unknown (e.g. a replay without time)
+	// Sensor frame → vehicle frame (the IIO in_accel_mount_matrix, see mount.hpp);
+	// identity for a part that does not say.
+	matrix3 mount = identity3;
 };
 
 enum class read_status {
