@@ -2,6 +2,8 @@
 file(GLOB TILTCTL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tiltctl/*.cpp)
 add_executable(tiltctl ${TILTCTL_SOURCES})
 target_link_libraries(tiltctl PRIVATE tilt CLI11::CLI11 PkgConfig::LIBSYSTEMD)
+# The D-Bus API both sides share: names, errors, the property table.
+target_include_directories(tiltctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 install(TARGETS tiltctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 file(GLOB TILTD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/*.cpp)
@@ -9,7 +11,8 @@ if(TILTD_SOURCES)
   # tiltd's logic lives in a library so the unit tests link the same code.
   list(FILTER TILTD_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
   add_library(tiltd_core STATIC ${TILTD_SOURCES})
-  target_include_directories(tiltd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tiltd)
+  target_include_directories(tiltd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tiltd
+                             ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_link_libraries(tiltd_core PUBLIC tilt CLI11::CLI11 PkgConfig::LIBSYSTEMD
                         PkgConfig::LIBGPIODCXX PkgConfig::INIREADER)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)

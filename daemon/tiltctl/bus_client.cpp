@@ -51,15 +51,15 @@ exit_code bus_error::code() const
 		"org.freedesktop.DBus.Error.NoServer",
 		"org.freedesktop.DBus.Error.Disconnected",
 		"org.freedesktop.systemd1.NoSuchUnit",
-		"org.tiltd.Error.NoSensor",
+		tilt1::error::no_sensor,
 	};
 	static constexpr std::array denied{
 		"org.freedesktop.DBus.Error.AccessDenied",
 		"org.freedesktop.DBus.Error.InteractiveAuthorizationRequired",
-		"org.tiltd.Error.AccessDenied",
+		tilt1::error::access_denied,
 	};
 	static constexpr std::array usage{
-		"org.tiltd.Error.InvalidArgument",
+		tilt1::error::invalid_argument,
 		"org.freedesktop.DBus.Error.InvalidArgs",
 	};
 	auto in = [this](const auto &names) {

@@ -14,13 +14,15 @@
 #include <systemd/sd-bus.h>
 
 #include "commands.hpp"
+#include "tilt1_api.hpp"
 
 namespace tiltctl {
 
-inline constexpr const char *tiltd_service = "org.tiltd.Tilt1";
-inline constexpr const char *tiltd_path = "/org/tiltd/Tilt1";
-inline constexpr const char *tiltd_interface = "org.tiltd.Tilt1";
-inline constexpr const char *calibration_interface = "org.tiltd.Tilt1.Calibration";
+// tiltd's names, as tilt1_api.hpp defines them for both sides.
+inline constexpr const char *tiltd_service = tilt1::bus_name;
+inline constexpr const char *tiltd_path = tilt1::object_path;
+inline constexpr const char *tiltd_interface = tilt1::main_interface;
+inline constexpr const char *calibration_interface = tilt1::calibration_interface;
 
 // Which bus to talk on; every online command takes --bus and --bus-address.
 struct bus_options {

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,28 +22,9 @@
 namespace tiltctl {
 namespace {
 
-struct property_name {
-	const char *name;
-	const char *interface;
-};
-
-constexpr std::array properties{
-	property_name{"Pitch", tiltd_interface},
-	property_name{"Roll", tiltd_interface},
-	property_name{"Accuracy", tiltd_interface},
-	property_name{"Temperature", tiltd_interface},
-	property_name{"YawRate", tiltd_interface},
-	property_name{"Stationary", tiltd_interface},
-	property_name{"CalibrationState", tiltd_interface},
-	property_name{"SampleRate", tiltd_interface},
-	property_name{"Averaging", tiltd_interface},
-	property_name{"SensorState", tiltd_interface},
-	property_name{"Timestamp", tiltd_interface},
-	property_name{"Sensor", tiltd_interface},
-	property_name{"Captures", calibration_interface},
-	property_name{"Capturing", calibration_interface},
-	property_name{"Pending", calibration_interface},
-};
+// Every property of both interfaces, in the documented order.
+using tilt1::properties;
+using property_name = tilt1::property_info;
 
 const property_name &find_property(const std::string &name)
 {
@@ -138,9 +118,9 @@ void cmd_status(context &ctx, const bus_options &opts)
 		print_status(snapshot);
 	// A script asking "is there an inclination?" gets its answer from the code.
 	const auto state = snapshot.value("SensorState", std::string());
-	if (state == "no-sensor")
+	if (state == tilt1::sensor_state::no_sensor)
 		ctx.result = exit_unavailable;
-	else if (state != "running")
+	else if (state != tilt1::sensor_state::running)
 		ctx.result = exit_failure;
 }
 
@@ -275,7 +255,7 @@ void run_online(context &ctx, const std::function<void()> &body)
 		body();
 	} catch (const bus_error &e) {
 		std::fprintf(stderr, "tiltctl: %s\n", e.what());
-		if (e.code() == exit_unavailable && e.name() != "org.tiltd.Error.NoSensor")
+		if (e.code() == exit_unavailable && e.name() != tilt1::error::no_sensor)
 			std::fprintf(stderr, "tiltctl: is tiltd running? (systemctl status tiltd)\n");
 		if (e.code() == exit_denied)
 			std::fprintf(stderr, "tiltctl: calibration needs root or membership in "
