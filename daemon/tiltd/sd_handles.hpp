@@ -7,7 +7,8 @@
 
 #include <systemd/sd-bus.h>
 #include <systemd/sd-event.h>
-#include <unistd.h>
+
+#include "tilt/unique_fd.hpp"
 
 namespace tiltd {
 
@@ -42,39 +43,6 @@ using creds_ptr = std::unique_ptr<sd_bus_creds, creds_deleter>;
 // Takes a new reference: for messages kept past their callback (async replies).
 inline message_ptr ref_message(sd_bus_message *m) { return message_ptr(sd_bus_message_ref(m)); }
 
-// A plain file descriptor.
-class unique_fd {
-public:
-	unique_fd() = default;
-	explicit unique_fd(int fd) : fd_(fd) {}
-	unique_fd(unique_fd &&o) noexcept : fd_(o.release()) {}
-	unique_fd &operator=(unique_fd &&o) noexcept
-	{
-		if (this != &o)
-			reset(o.release());
-		return *this;
-	}
-	unique_fd(const unique_fd &) = delete;
-	unique_fd &operator=(const unique_fd &) = delete;
-	~unique_fd() { reset(); }
-
-	[[nodiscard]] int get() const { return fd_; }
-	int release()
-	{
-		const int f = fd_;
-		fd_ = -1;
-		return f;
-	}
-	void reset(int fd = -1)
-	{
-		if (fd_ >= 0)
-			::close(fd_);
-		fd_ = fd;
-	}
-	explicit operator bool() const { return fd_ >= 0; }
-
-private:
-	int fd_ = -1;
-};
+using tilt::unique_fd;
 
 } // namespace tiltd

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace tilt {
 
@@ -29,6 +30,25 @@ public:
 class csv_error : public error {
 public:
 	using error::error;
+};
+
+// A file cannot be read or written: missing, not a regular file, too large, or a
+// system call failed. path() and reason() let a caller say it in its own words;
+// code() is the errno behind it, 0 when there is none (a FIFO, a size limit).
+class file_error : public error {
+public:
+	file_error(const std::string &message, std::string path, std::string reason, int code)
+		: error(message), path_(std::move(path)), reason_(std::move(reason)), code_(code)
+	{
+	}
+	[[nodiscard]] const std::string &path() const { return path_; }
+	[[nodiscard]] const std::string &reason() const { return reason_; }
+	[[nodiscard]] int code() const { return code_; }
+
+private:
+	std::string path_;
+	std::string reason_;
+	int code_;
 };
 
 // A sample source failed: cannot open, configure or read the sensor.
