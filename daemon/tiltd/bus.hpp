@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: MIT
-// The sd-bus vtables of /org/tiltd/Tilt1 (org.tiltd.Tilt1 in bus.cpp,
-// org.tiltd.Tilt1.Calibration in calibration_bus.cpp) and their marshalling.
+// tiltd's bus connection (as timesyncd-bus.c is timesyncd's): connecting and
+// attaching to the event loop, the object /org/tiltd/Tilt1 with both interfaces
+// (org.tiltd.Tilt1 here, org.tiltd.Tilt1.Calibration's methods in
+// calibration_bus.cpp), the bus name, and the signals. The property vtables, the
+// getters, GetSnapshot and PropertiesChanged are all built from tilt1::properties.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "bus_guard.hpp"
+#include "property_values.hpp"
 #include "sd_handles.hpp"
 #include "tilt/capture.hpp"
 
@@ -15,26 +18,38 @@ namespace tiltd {
 
 class manager;
 
-// Registers both interfaces on the manager's bus; the slots keep them alive.
-void add_bus_objects(manager &m, std::vector<slot_ptr> &slots);
-void add_calibration_object(manager &m, std::vector<slot_ptr> &slots);
+enum class bus_kind { system, session, address };
 
-// PropertiesChanged of org.tiltd.Tilt1 for the properties in `props` (property
-// bits), with the values the getters give. The same signal as
-// sd_bus_emit_properties_changed_strv() at a fraction of its cost: that one
-// looks every property up in the object tree and calls its getter, and the
-// reading goes out 10 times a second.
-int emit_main_properties_changed(const manager &m, std::uint32_t props);
+class bus {
+public:
+	// Connects (throws std::system_error) and attaches to the loop.
+	bus(bus_kind kind, const std::string &address, sd_event *event);
+	bus(const bus &) = delete;
+	bus &operator=(const bus &) = delete;
 
-// Capture's reply body: a{sv} Position, Samples, Temperature, AccelX/Y/Z, NoiseRms.
-int build_capture_result(sd_bus_message *m, const std::string &position,
-			 const tilt::capture_result &r, double noise_mg);
+	// Registers both interfaces of the object for `m`.
+	void add_objects(manager &m);
+	// Takes org.tiltd.Tilt1; after the objects, so no call finds them missing.
+	void request_name();
 
-// a{sv} helpers.
-int append_dict_double(sd_bus_message *m, const char *key, double v);
-int append_dict_uint(sd_bus_message *m, const char *key, std::uint32_t v);
-int append_dict_uint64(sd_bus_message *m, const char *key, std::uint64_t v);
-int append_dict_bool(sd_bus_message *m, const char *key, bool v);
-int append_dict_string(sd_bus_message *m, const char *key, const std::string &v);
+	// One PropertiesChanged per interface for the properties in `props`, with
+	// their values from `values`. Errors are logged: a client's problem must not
+	// stop the daemon.
+	void emit_properties_changed(const property_values &values, std::uint32_t props);
+	void emit_capture_progress(const std::string &position, std::size_t done, std::size_t total);
+
+	[[nodiscard]] sd_bus *get() const { return bus_.get(); }
+
+private:
+	bus_ptr bus_;
+	std::vector<slot_ptr> slots_;
+};
+
+// The vtable entries of tilt1::properties on `interface` (their getter reads
+// manager::property()), without start and end.
+[[nodiscard]] std::vector<sd_bus_vtable> property_vtable(const char *interface);
+
+// Registers org.tiltd.Tilt1.Calibration (calibration_bus.cpp).
+[[nodiscard]] slot_ptr add_calibration_object(sd_bus *b, manager &m);
 
 } // namespace tiltd

@@ -1,23 +1,18 @@
 // SPDX-License-Identifier: MIT
-// The named errors of org.tiltd.Tilt1 (listed in org.tiltd.Tilt1.xml). Method code
-// throws bus_error; the vtable glue turns it into an sd_bus_error reply.
+// Method code throws bus_error with one of the named errors of org.tiltd.Tilt1
+// (tilt1::error, tilt1_api.hpp); bus_guard() turns it into the error reply.
 #pragma once
 
 #include <stdexcept>
 #include <string>
 
+#include "tilt1_api.hpp"
+
 namespace tiltd {
 
-inline constexpr const char *error_invalid_argument = "org.tiltd.Error.InvalidArgument";
-inline constexpr const char *error_busy = "org.tiltd.Error.Busy";
-inline constexpr const char *error_no_sensor = "org.tiltd.Error.NoSensor";
-inline constexpr const char *error_not_stationary = "org.tiltd.Error.NotStationary";
-inline constexpr const char *error_cancelled = "org.tiltd.Error.Cancelled";
-inline constexpr const char *error_not_enough_captures = "org.tiltd.Error.NotEnoughCaptures";
-inline constexpr const char *error_invalid_calibration = "org.tiltd.Error.InvalidCalibration";
-inline constexpr const char *error_nothing_pending = "org.tiltd.Error.NothingPending";
-inline constexpr const char *error_store_failed = "org.tiltd.Error.StoreFailed";
-inline constexpr const char *error_access_denied = "org.tiltd.Error.AccessDenied";
+namespace error = tilt1::error;
+// The spelling of arguments.cpp.
+inline constexpr const char *error_invalid_argument = error::invalid_argument;
 
 class bus_error : public std::runtime_error {
 public:

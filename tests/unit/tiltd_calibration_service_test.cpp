@@ -1,0 +1,240 @@
+// SPDX-License-Identifier: MIT
+// org.tiltd.Tilt1.Calibration without a bus: the service on a sensor link to the
+// simulated part, its replies, errors, the store file and the hooks.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <unistd.h>
+
+#include "bus_errors.hpp"
+#include "calibration_service.hpp"
+#include "log.hpp"
+#include "manager.hpp"
+#include "tilt/dummy_backend.hpp"
+
+using namespace tiltd;
+using namespace std::chrono;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct answer {
+	std::optional<std::string> position; // done
+	tilt::capture_result result;
+	std::string error_name;              // failed
+	std::string message;
+};
+
+class recording_reply final : public capture_reply {
+public:
+	explicit recording_reply(answer &a) : a_(a) {}
+	void done(const std::string &position, const tilt::capture_result &r, double) override
+	{
+		a_.position = position;
+		a_.result = r;
+	}
+	void failed(const char *error_name, const std::string &message) override
+	{
+		a_.error_name = error_name;
+		a_.message = message;
+	}
+
+private:
+	answer &a_;
+};
+
+class service_test : public ::testing::Test {
+protected:
+	void SetUp() override
+	{
+		dir_ = fs::temp_directory_path() /
+		       ("tiltd-cal-" + std::to_string(::getpid()) + "-" +
+			::testing::UnitTest::GetInstance()->current_test_info()->name());
+		fs::remove_all(dir_);
+		log_set_max_priority(LOG_WARNING); // quiet
+	}
+	void TearDown() override
+	{
+		log_set_max_priority(LOG_INFO);
+		fs::remove_all(dir_);
+	}
+
+	void start(const std::string &scenario, double capture_timeout = 10.0)
+	{
+		settings s;
+		s.backend = backend_kind::dummy;
+		s.dummy_scenario = scenario;
+		ASSERT_TRUE(link_.open(s));
+		calibration_settings c;
+		c.state_dir = dir_.string();
+		c.capture_timeout = capture_timeout;
+		service_.configure(c);
+		service_.load();
+	}
+
+	// Feeds the service as the manager does: samples, then after_batch().
+	void run_samples(std::size_t n)
+	{
+		for (std::size_t done = 0; done < n;) {
+			const auto r = link_.read([&](const tilt::sample &s) { service_.push(s, s.time); }, 100);
+			service_.after_batch();
+			done += r.samples;
+			if (r.stopped)
+				break;
+		}
+	}
+
+	static std::unique_ptr<tilt::backend> unpaced(const settings &s)
+	{
+		auto cfg = parse_dummy_scenario(s.dummy_scenario, s.dummy_seed, s.sample_rate);
+		cfg.paced = false;
+		return std::make_unique<tilt::dummy_backend>(cfg);
+	}
+
+	fs::path dir_;
+	sensor_link link_{unpaced};
+	std::size_t applied_ = 0;
+	std::size_t progress_ = 0;
+	calibration_service service_{link_, {[this](const tilt::calibration &) { ++applied_; },
+					      [this](const std::string &, std::size_t, std::size_t) { ++progress_; }}};
+};
+
+} // namespace
+
+TEST_F(service_test, CaptureRepliesWithItsMean)
+{
+	start("pitch=0,roll=0");
+	answer a;
+	service_.capture("level", 200, std::make_unique<recording_reply>(a));
+	EXPECT_TRUE(service_.capturing());
+	run_samples(2000);
+	ASSERT_TRUE(a.position.has_value()) << a.error_name << ": " << a.message;
+	EXPECT_EQ(*a.position, "level");
+	EXPECT_EQ(a.result.samples, 200u);
+	EXPECT_FALSE(service_.capturing());
+	ASSERT_EQ(service_.captures().size(), 1u);
+	EXPECT_GT(progress_, 0u);
+}
+
+// Issue: the NotStationary reply was built from the session's failure text
+// after the session was destroyed; the caller never got it.
+TEST_F(service_test, CaptureOfAMovingPartFailsNotStationaryWithTheReason)
+{
+	start("pitch=5,vibration=0.3@30", 2.0);
+	answer a;
+	service_.capture("level", 100, std::make_unique<recording_reply>(a));
+	run_samples(10000); // 10 s of sample time, the timeout is 2 s
+	EXPECT_FALSE(a.position.has_value());
+	EXPECT_EQ(a.error_name, error::not_stationary);
+	EXPECT_EQ(a.message, "capture at level failed: the part kept moving for 2 s; hold it still in position");
+	EXPECT_FALSE(service_.capturing());
+	EXPECT_TRUE(service_.captures().empty());
+}
+
+TEST_F(service_test, ArgumentsAndStateAreChecked)
+{
+	auto error_of = [](auto &&f) -> std::string {
+		try {
+			f();
+		} catch (const bus_error &e) {
+			return e.name();
+		}
+		return "no error";
+	};
+	EXPECT_EQ(error_of([&] { service_.capture("level", 100, nullptr); }), error::no_sensor);
+	start("pitch=0");
+	EXPECT_EQ(error_of([&] { service_.capture("sideways", 100, nullptr); }), error::invalid_argument);
+	EXPECT_EQ(error_of([&] { service_.capture("level", 0, nullptr); }), error::invalid_argument);
+	EXPECT_EQ(error_of([&] { (void)service_.compute("zero"); }), error::not_enough_captures);
+	EXPECT_EQ(error_of([&] { service_.commit(); }), error::nothing_pending);
+	EXPECT_EQ(error_of([&] { service_.import_calibration("not json"); }), error::invalid_calibration);
+	answer a;
+	service_.capture("level", 100, std::make_unique<recording_reply>(a));
+	EXPECT_EQ(error_of([&] { service_.capture("+x", 100, nullptr); }), error::busy);
+	service_.cancel_capture();
+	EXPECT_EQ(a.error_name, error::cancelled);
+}
+
+TEST_F(service_test, SensorLossFailsTheCapture)
+{
+	start("pitch=0");
+	answer a;
+	service_.capture("level", 100, std::make_unique<recording_reply>(a));
+	service_.sensor_lost();
+	EXPECT_EQ(a.error_name, error::no_sensor);
+	EXPECT_FALSE(service_.capturing());
+}
+
+TEST_F(service_test, ComputeCommitStoresAndAppliesResetDeletes)
+{
+	start("pitch=0,roll=0");
+	EXPECT_EQ(service_.calibration_state(), "uncalibrated");
+	answer a;
+	service_.capture("level", 500, std::make_unique<recording_reply>(a));
+	run_samples(5000);
+	ASSERT_TRUE(a.position.has_value());
+	(void)service_.compute("zero");
+	EXPECT_TRUE(service_.pending());
+	const std::size_t before = applied_;
+	service_.commit();
+	EXPECT_FALSE(service_.pending());
+	EXPECT_EQ(applied_, before + 1) << "the pipeline is told";
+	EXPECT_EQ(service_.calibration_state(), "zero");
+	EXPECT_TRUE(fs::is_regular_file(service_.calibration_path()));
+
+	// A fresh service on the same part finds it.
+	calibration_service again(link_, {});
+	calibration_settings c;
+	c.state_dir = dir_.string();
+	again.configure(c);
+	again.load();
+	EXPECT_EQ(again.calibration_state(), "zero");
+
+	service_.reset(true);
+	EXPECT_EQ(service_.calibration_state(), "uncalibrated");
+	EXPECT_TRUE(service_.captures().empty());
+	EXPECT_FALSE(fs::exists(service_.calibration_path()));
+}
+
+// Issue: the journal fields of this line viewed freed temporaries.
+TEST_F(service_test, ARefusedFileIsLoggedWithItsPathAndMovedAsideOnCommit)
+{
+	fs::create_directories(dir_);
+	std::ofstream(dir_ / "calibration.json") << "{ not a calibration";
+	log_set_target(log_target::stderr_);
+	log_set_max_priority(LOG_INFO);
+	testing::internal::CaptureStderr();
+	start("pitch=0");
+	const std::string log = testing::internal::GetCapturedStderr();
+	EXPECT_NE(log.find("Refusing the stored calibration"), std::string::npos) << log;
+	EXPECT_NE(log.find("TILT_CALIBRATION=" + (dir_ / "calibration.json").string() + "\n"), std::string::npos)
+		<< log;
+	EXPECT_EQ(service_.calibration_state(), "uncalibrated");
+
+	answer a;
+	service_.capture("level", 200, std::make_unique<recording_reply>(a));
+	run_samples(3000);
+	ASSERT_TRUE(a.position.has_value());
+	(void)service_.compute("zero");
+	service_.commit();
+	EXPECT_TRUE(fs::is_regular_file(dir_ / "calibration.json.refused"));
+	EXPECT_EQ(service_.calibration_state(), "zero");
+}
+
+TEST_F(service_test, AWaitingCaptureIsCancelledWhenTheServiceGoes)
+{
+	start("pitch=0");
+	answer a;
+	{
+		calibration_service other(link_, {});
+		other.capture("level", 100, std::make_unique<recording_reply>(a));
+	}
+	EXPECT_EQ(a.error_name, error::cancelled);
+	EXPECT_EQ(a.message, "tiltd is stopping");
+}
