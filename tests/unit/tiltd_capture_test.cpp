@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 
 #include "capture_session.hpp"
 #include "manager.hpp"
 #include "tilt/dummy_backend.hpp"
 #include "tilt/error.hpp"
+#include "tilt/part_model.hpp"
 
 using namespace tiltd;
 using namespace std::chrono;
@@ -96,7 +98,18 @@ TEST(TiltdCapture, SimulatedPartGivesItsGravity)
 	while (!st.finished)
 		(void)b.read([&](const tilt::sample &s) { st = c.push(s, s.time); }, 1);
 	ASSERT_EQ(c.state(), tilt::capture_state::done);
-	EXPECT_NEAR(c.result().mean[2].value(), -1.0, 0.1);
+	// The part the seed draws stays within its error model (Table 1 limits): at
+	// 25 °C and age 0 an axis reads offset (≤ initial_offset) + gain error
+	// (≤ sensitivity · 1 g) + cross-axis coupling of the others (≤ cross_axis
+	// · 1 g) + the noise of a 300-sample mean (5σ: 5 · noise_rms / √300) + one LSB.
+	const tilt::error_model e = cfg.errors;
+	const double noise = 5.0 * e.noise_rms.value() / 1000.0 / std::sqrt(300.0);
+	const double lsb = 1.0 / 16384.0;
+	const double offset = e.initial_offset.value() / 1000.0;
+	EXPECT_NEAR(c.result().mean[2].value(), -1.0, offset + e.sensitivity + noise + lsb)
+		<< "z carries gravity: -1 g";
+	EXPECT_NEAR(c.result().mean[0].value(), 0.0, offset + e.cross_axis + noise + lsb);
+	EXPECT_NEAR(c.result().mean[1].value(), 0.0, offset + e.cross_axis + noise + lsb);
 }
 
 TEST(TiltdDummyScenario, SpecIsParsedAndErrorsAreNamed)
