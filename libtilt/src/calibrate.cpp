@@ -14,6 +14,8 @@
 #include "tilt/error.hpp"
 #include "tilt/flip.hpp"
 #include "tilt/linearity.hpp"
+#include "tilt/message_text.hpp"
+#include "tilt/orientation_check.hpp"
 #include "tilt/six_position.hpp"
 #include "tilt/temperature.hpp"
 
@@ -29,8 +31,8 @@ calibration_method parse_calibration_method(std::string_view name)
 		return calibration_method::flip;
 	if (name == "six-position")
 		return calibration_method::six_position;
-	throw calibration_error("unknown calibration method '" + std::string(name) +
-				"' (use auto, zero, flip or six-position)");
+	throw calibration_error("unknown calibration method " + tilt::quoted_text(name) +
+				" (use auto, zero, flip or six-position)");
 }
 
 std::string to_string(calibration_method m)
@@ -99,13 +101,6 @@ namespace {
 
 using kind = position::kind;
 constexpr char axis_name[] = {'x', 'y', 'z'};
-
-std::string fmt_g(double v)
-{
-	char buf[32];
-	std::snprintf(buf, sizeof buf, "%.3f", v);
-	return buf;
-}
 
 std::string fmt_temp(double v)
 {
@@ -206,24 +201,42 @@ std::string pair_names(unsigned ax)
 	return std::string("+") + c + " and -" + c + (ax == 2 ? " (or level)" : "");
 }
 
-void check_orientations(const std::vector<capture_result> &captures, unsigned n, g_force tol)
+void check_orientations(const std::vector<capture_result> &captures, unsigned n,
+			const error_model &limits)
 {
 	for (std::size_t i = 0; i < captures.size(); ++i) {
-		const auto &c = captures[i];
-		const auto e = c.where.expected();
-		for (unsigned k = 0; k < n; ++k) {
-			if (!std::isfinite(c.mean[k].value()))
-				throw calibration_error("capture " + std::to_string(i + 1) + " (" +
-							to_string(c.where) + ") holds no valid mean");
-			if (std::fabs(c.mean[k].value() - e[k].value()) > tol.value())
-				throw calibration_error(
-					"capture " + std::to_string(i + 1) + " labelled " +
-					to_string(c.where) + " reads " + fmt_g(c.mean[k].value()) +
-					" g on axis " + axis_name[k] + " where " +
-					fmt_g(e[k].value()) +
-					" g is expected: the part was not held in that position");
+		try {
+			check_orientation(captures[i], n, limits);
+		} catch (const implausible_capture_error &e) {
+			throw implausible_capture_error("capture " + std::to_string(i + 1) + " of " +
+							std::to_string(captures.size()) + ": " +
+							e.what());
 		}
 	}
+}
+
+std::vector<std::size_t> all_indices(std::size_t n)
+{
+	std::vector<std::size_t> v(n);
+	for (std::size_t i = 0; i < n; ++i)
+		v[i] = i;
+	return v;
+}
+
+// Whether the captures' temperatures were measured: all of them or none, a mix
+// is refused.
+bool temperatures_known(const std::vector<capture_result> &captures)
+{
+	const bool first = captures.front().temperature_known;
+	for (std::size_t i = 1; i < captures.size(); ++i)
+		if (captures[i].temperature_known != first)
+			throw calibration_error(
+				"capture " + std::to_string(i + 1) + " (" + to_string(captures[i].where) +
+				") " + (first ? "has no temperature, but capture 1 has one"
+					      : "has a temperature, but capture 1 has none") +
+				": a calibration either knows the temperature of every capture or of "
+				"none");
+	return first;
 }
 
 calibration_method choose_method(calibration_method asked, const point_view &ref, unsigned n)
@@ -443,9 +456,14 @@ calibration calibrate(const std::vector<capture_result> &captures, const calibra
 		throw calibration_error("calibration needs a part with at least one accelerometer axis");
 	if (captures.empty())
 		throw calibration_error("no captures to calibrate from: capture at least level");
-	check_orientations(captures, n, options.orientation_tolerance);
+	check_orientations(captures, n, options.limits);
+	const bool measured = temperatures_known(captures);
 
-	const auto clusters = cluster_temperatures(captures, options.cluster_tolerance);
+	// Without a measured temperature every capture is one point, and nothing
+	// is compensated: the placeholders are all alike, never a real spread.
+	const auto clusters = measured ? cluster_temperatures(captures, options.cluster_tolerance)
+				       : std::vector<temperature_cluster>{
+						 {celsius(25.0), all_indices(captures.size())}};
 	std::vector<point_view> points;
 	for (const auto &c : clusters)
 		points.emplace_back(captures, c);
@@ -459,9 +477,12 @@ calibration calibrate(const std::vector<capture_result> &captures, const calibra
 	cal.model = options.model;
 	cal.serial = options.serial;
 	cal.accel_axes = n;
-	cal.reference_temperature = points[ref].temperature();
-	for (const auto &p : points)
-		cal.temperature_points.push_back(p.temperature());
+	// No measured temperature: no temperature point; the reference is only the
+	// origin of the (constant) polynomials, the nominal 25 °C.
+	cal.reference_temperature = measured ? points[ref].temperature() : error_model::t_ref;
+	if (measured)
+		for (const auto &p : points)
+			cal.temperature_points.push_back(p.temperature());
 
 	calibrate_reference(choose_method(options.method, points[ref], n), points[ref], n, cal);
 	if (points.size() >= 2)

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "tilt/error.hpp"
+#include "tilt/message_text.hpp"
 
 namespace tilt {
 
@@ -70,8 +71,8 @@ position parse_position(std::string_view text)
 		    v >= -90.0 && v <= 90.0)
 			return {form.where, degrees(v)};
 	}
-	throw calibration_error("unknown position '" + std::string(text) +
-				"' (use level, +x, -x, +y, -y, +z, -z, angle:DEG (or pitch:DEG) "
+	throw calibration_error("unknown position " + tilt::quoted_text(text) +
+				" (use level, +x, -x, +y, -y, +z, -z, angle:DEG (or pitch:DEG) "
 				"or roll:DEG with DEG in -90..90)");
 }
 
@@ -104,6 +105,10 @@ capture_progress orientation_capture::push(const sample &s)
 {
 	if (state_ != capture_state::running)
 		return progress();
+	if (!in_physical_range(s, cfg_.range)) {
+		++rejected_;
+		return progress();
+	}
 	axes_ = s.accel_axes;
 	const bool still = detector_.push(s);
 	if (!still) {
@@ -134,7 +139,7 @@ capture_progress orientation_capture::push(const sample &s)
 capture_progress orientation_capture::progress() const
 {
 	return {state_, state_ == capture_state::done ? cfg_.samples : acc_.filling(), cfg_.samples,
-		restarts_};
+		restarts_, rejected_};
 }
 
 capture_result orientation_capture::result() const
@@ -153,6 +158,7 @@ capture_result orientation_capture::result() const
 	r.temperature = celsius(m[3]);
 	r.samples = cfg_.samples;
 	r.restarts = restarts_;
+	r.rejected = rejected_;
 	return r;
 }
 

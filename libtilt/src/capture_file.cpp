@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "tilt/error.hpp"
+#include "tilt/message_text.hpp"
 
 namespace tilt {
 
@@ -224,8 +225,8 @@ void capture_reader::read_header()
 		} else if (key == "rate_hz") {
 			if (parse_number(value, meta_.rate_hz) != number_status::ok || meta_.rate_hz <= 0.0)
 				throw csv_error(name_ + ":" + std::to_string(line_no_) +
-						": rate_hz: expected a positive number of Hz, got '" +
-						value + "'");
+						": rate_hz: expected a positive number of Hz, got " +
+						tilt::quoted_text(value));
 		} else {
 			meta_.extra.emplace_back(key, value);
 		}
@@ -242,7 +243,7 @@ void capture_reader::read_header()
 	for (std::size_t f = 0; f < n; ++f) {
 		const std::string_view name = f < names.size() ? trim(names[f]) : std::string_view("?");
 		const std::string where = name_ + ":" + std::to_string(line_no_) + ": column " +
-					  std::to_string(f + 1) + " ('" + std::string(name) + "'): ";
+					  std::to_string(f + 1) + " (" + tilt::quoted_text(name) + "): ";
 		bool matched = false;
 		for (std::size_t c = 0; c < column_count; ++c) {
 			const std::string full = full_name(columns[c]);
@@ -257,8 +258,8 @@ void capture_reader::read_header()
 				break;
 			}
 			if (name.starts_with(prefix) && name.find('_', prefix.size()) == std::string_view::npos)
-				throw csv_error(where + "wrong unit '" +
-						std::string(name.substr(prefix.size())) + "', expected " +
+				throw csv_error(where + "wrong unit " +
+						tilt::quoted_text(name.substr(prefix.size())) + ", expected " +
 						full + " (" + columns[c].what + ")");
 		}
 		if (!matched)
@@ -307,10 +308,10 @@ bool capture_reader::read_row(sample &s)
 						"), got an empty field");
 			break;
 		case number_status::garbage:
-			fail(c, std::string("expected a number (") + columns[c].what + "), got '" +
-					std::string(trim(text)) + "'");
+			fail(c, std::string("expected a number (") + columns[c].what + "), got " +
+					tilt::quoted_text(trim(text)));
 		case number_status::not_finite:
-			fail(c, "'" + std::string(trim(text)) + "' is not a finite number");
+			fail(c, tilt::quoted_text(trim(text)) + " is not a finite number");
 		}
 	}
 

@@ -3,14 +3,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "tilt/error.hpp"
 #include "tilt/inclination.hpp"
 #include "tilt/mount.hpp"
 
 namespace tilt {
 
+namespace {
+std::size_t checked_average_n(std::size_t n)
+{
+	if (n > max_average_n)
+		throw error("averaging of " + std::to_string(n) + " samples is beyond the " +
+			    std::to_string(max_average_n) + " the pipeline keeps");
+	return n;
+}
+} // namespace
+
 pipeline::pipeline(const pipeline_config &cfg, const calibration &cal)
-	: cfg_(cfg), cal_(cal), detector_(cfg.stationarity), window_(cfg.average_n),
+	: cfg_(cfg), cal_(cal), detector_(cfg.stationarity), window_(checked_average_n(cfg.average_n)),
 	  block_(cfg.average_n)
 {
 	cfg_.average_n = window_.capacity();
@@ -60,6 +72,10 @@ void pipeline::restart_mean()
 
 bool pipeline::push(const sample &s)
 {
+	if (!in_physical_range(s, cfg_.range)) {
+		++rejected_;
+		return false;
+	}
 	// Both transitions restart the mean: a resting mean never holds a sample
 	// from the motion before it, a moving one none from the rest.
 	detector_.push(s);
@@ -152,12 +168,16 @@ reading pipeline::current_reading() const
 	r.roll = att.roll;
 	if (saturated || att.saturated) {
 		r.accuracy = degrees(90.0);
-		return r;
+	} else {
+		const degrees worst(std::max(std::fabs(att.pitch.value()), std::fabs(att.roll.value())));
+		r.accuracy = estimate_accuracy(cal_, r.noise_rms, r.averaged, r.temperature, worst,
+					       cfg_.accuracy)
+				     .accuracy;
 	}
-	const degrees worst(std::max(std::fabs(att.pitch.value()), std::fabs(att.roll.value())));
-	r.accuracy = estimate_accuracy(cal_, r.noise_rms, r.averaged, r.temperature, worst,
-				       cfg_.accuracy)
-			     .accuracy;
+	// In-range samples keep every sum finite; this is the last line should a
+	// calibration or a future change still produce a NaN.
+	r.valid = std::isfinite(r.pitch.value()) && std::isfinite(r.roll.value()) &&
+		  std::isfinite(r.accuracy.value());
 	return r;
 }
 
@@ -179,6 +199,7 @@ void pipeline::reset()
 	detector_.reset();
 	coef_.valid = false;
 	samples_ = 0;
+	rejected_ = 0;
 }
 
 } // namespace tilt

@@ -111,3 +111,25 @@ TEST(Averaging, RmsNoiseFallsWithTheSquareRootOfN)
 	EXPECT_NEAR(e.sample_rms, 0.004, 1e-15);
 	EXPECT_NEAR(e.mean_rms, 0.0004, 1e-15);
 }
+
+TEST(RunningMean, AFullScaleSwingLeavesNoCancellationError)
+{
+	// The pipeline gives it nothing beyond the part's ±2 g: a swing across the
+	// whole range, then a small signal, must leave the exact mean as soon as the
+	// swing has left the window (not only at the next exact recomputation).
+	running_mean<1> r(100);
+	std::mt19937_64 rng(5);
+	std::normal_distribution<double> n(0.0, 0.004);
+	std::vector<double> last(100);
+	for (std::size_t i = 0; i < 250; ++i) {
+		const double x = i >= 50 && i < 60 ? (i % 2 ? 2.0 : -2.0) : 0.0871 + n(rng);
+		last[i % 100] = x;
+		r.push({x});
+		if (i >= 160) {
+			double m = 0.0;
+			for (double v : last)
+				m += v;
+			ASSERT_NEAR(r.mean()[0], m / 100.0, 1e-13) << i;
+		}
+	}
+}

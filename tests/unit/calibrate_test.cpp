@@ -220,3 +220,40 @@ TEST(Calibrate, MethodNames)
 		EXPECT_EQ(to_string(parse_calibration_method(n)), n);
 	EXPECT_THROW((void)parse_calibration_method("magic"), calibration_error);
 }
+
+TEST(Calibrate, CapturesWithoutATemperatureGetNoTemperaturePoint)
+{
+	// A file without temp_c: its samples carry a 25 °C nobody measured.
+	test::synthetic_part part;
+	part.truth = test::awkward_truth(false, false, false);
+	auto caps = take(part, six, {25}, 0.0);
+	for (auto &c : caps)
+		c.temperature_known = false;
+	const auto cal = calibrate(caps, {});
+	EXPECT_TRUE(cal.temperature_points.empty());
+	EXPECT_EQ(cal.steps & (step_temp_offset | step_temp_gain), 0u);
+	EXPECT_EQ(cal.steps, step_six_position);
+	for (const auto &ax : cal.axis) {
+		EXPECT_EQ(ax.offset.a, 0.0);
+		EXPECT_EQ(ax.offset.b, 0.0);
+	}
+	// With measured temperatures the same captures make a temperature point.
+	for (auto &c : caps)
+		c.temperature_known = true;
+	EXPECT_EQ(calibrate(caps, {}).temperature_points.size(), 1u);
+}
+
+TEST(Calibrate, MeasuredAndUnmeasuredTemperaturesDoNotMix)
+{
+	test::synthetic_part part;
+	part.truth = test::awkward_truth(false, false, false);
+	auto caps = take(part, six, {25});
+	caps[3].temperature_known = false;
+	try {
+		(void)calibrate(caps, {});
+		FAIL() << "a mix was calibrated";
+	} catch (const calibration_error &e) {
+		EXPECT_NE(std::string(e.what()).find("capture 4 (-y) has no temperature"), std::string::npos)
+			<< e.what();
+	}
+}

@@ -225,3 +225,20 @@ TEST(CaptureFile, FilesOnDisk)
 	}
 	EXPECT_THROW(capture_writer(dir / "no-such-dir" / "x.csv", {}), csv_error);
 }
+
+TEST(CaptureFile, ErrorsQuoteFieldsShortAndEscaped)
+{
+	// A 1 MB field is named by its beginning and its length, not echoed whole.
+	const std::string huge(1 << 20, '7');
+	const std::string why = refusal(header + "0,0.1,x" + huge + ",0.9,0,25\n");
+	EXPECT_LT(why.size(), 300u) << why.size();
+	EXPECT_THAT(why, HasSubstr("cap.csv:2: column 3 (accel_y_g): expected a number"));
+	EXPECT_THAT(why, HasSubstr("(1048577 bytes)"));
+	// Control bytes reach no terminal: an escape sequence and a NUL are spelled out.
+	const std::string ctl = refusal(header + std::string("0,0.1,\x1b[2J\0,0.9,0,25\n", 21));
+	EXPECT_THAT(ctl, HasSubstr("got '\\x1b[2J\\x00'"));
+	EXPECT_EQ(ctl.find('\x1b'), std::string::npos);
+	EXPECT_THAT(refusal("time_s,accel_x_g,accel\ny_g,accel_z_g,anglvel_z_dps,temp_c\n"),
+		    HasSubstr("column 3 ('accel'): unknown column"));
+	EXPECT_THAT(refusal("# rate_hz=\x07\n" + header), HasSubstr("got '\\x07'"));
+}

@@ -142,3 +142,30 @@ TEST(Capture, FailsAfterTheMotionTimeout)
 	EXPECT_NE(cap.failure().find("-z"), std::string::npos);
 	EXPECT_THROW((void)cap.result(), calibration_error);
 }
+
+TEST(Capture, SamplesBeyondThePhysicalRangeAreRejectedAndCounted)
+{
+	test::synthetic_part part;
+	part.truth = test::awkward_truth(false, false, false);
+	part.noise_rms = 0.004;
+	orientation_capture cap(parse_position("+x"), 500);
+	std::chrono::nanoseconds t{};
+	int pushed = 0;
+	while (!cap.finished()) {
+		sample s = part.read(cap.where(), celsius(30), t);
+		if (pushed == 100)
+			s.accel[1] = g_force(1e308);
+		if (pushed == 200)
+			s.temperature = celsius(std::nan(""));
+		cap.push(s);
+		t += 1ms;
+		++pushed;
+	}
+	EXPECT_EQ(pushed, 502);
+	const auto r = cap.result();
+	EXPECT_EQ(r.rejected, 2u);
+	EXPECT_EQ(r.restarts, 0u) << "a rejected sample is no motion";
+	EXPECT_EQ(r.samples, 500u);
+	EXPECT_NEAR(r.mean[1].value(), -0.012, 4 * 0.004 / std::sqrt(500.0));
+	EXPECT_EQ(r.temperature, celsius(30));
+}

@@ -3,9 +3,11 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "synthetic_part.hpp"
 #include "tilt/calibrate.hpp"
+#include "tilt/error.hpp"
 #include "tilt/mount.hpp"
 #include "tilt/pipeline.hpp"
 
@@ -207,4 +209,102 @@ TEST(Pipeline, NoSampleNoReading)
 	const auto r = p.current_reading();
 	EXPECT_EQ(r.averaged, 0u);
 	EXPECT_EQ(p.samples(), 0u);
+}
+
+namespace {
+
+// 10 000 samples at rest at (-7°, 4°) with 4 mg of noise, one of them replaced
+// by `poison` on x at sample 5000; the readings of every complete mean.
+struct poisoned_run {
+	std::vector<reading> readings;
+	std::uint64_t rejected = 0;
+	std::uint64_t samples = 0;
+	bool stationary_at_end = false;
+};
+
+poisoned_run run_with(double poison, averaging_mode mode = averaging_mode::running)
+{
+	bench b;
+	b.part.noise_rms = 0.004;
+	pipeline_config cfg;
+	cfg.mode = mode;
+	pipeline p(cfg);
+	poisoned_run out;
+	for (int i = 0; i < 10000; ++i) {
+		sample s = b.read(at_attitude(-7, 4), 25);
+		if (i == 5000)
+			s.accel[0] = g_force(poison);
+		if (p.push(s))
+			out.readings.push_back(p.current_reading());
+	}
+	out.rejected = p.rejected();
+	out.samples = p.samples();
+	out.stationary_at_end = p.current_reading().stationary;
+	return out;
+}
+
+} // namespace
+
+TEST(Pipeline, OneHugeSampleIsRejectedAndPoisonsNothing)
+{
+	for (double poison : {1e308, 1e200, -1e30, 3.0, std::nan(""), HUGE_VAL}) {
+		const poisoned_run r = run_with(poison);
+		EXPECT_EQ(r.rejected, 1u) << poison;
+		EXPECT_EQ(r.samples, 9999u) << poison;
+		EXPECT_TRUE(r.stationary_at_end) << poison;
+		ASSERT_EQ(r.readings.size(), 9999u - 99u) << poison;
+		for (std::size_t k = 0; k < r.readings.size(); ++k) {
+			const reading &x = r.readings[k];
+			ASSERT_TRUE(x.valid) << poison << " reading " << k;
+			ASSERT_TRUE(x.stationary) << poison << " reading " << k;
+			// 4 mg / √100 = 0.4 mg rms of the mean: far inside 0.2°.
+			ASSERT_NEAR(x.pitch.value(), -7.0, 0.2) << poison << " reading " << k;
+			ASSERT_NEAR(x.roll.value(), 4.0, 0.2) << poison << " reading " << k;
+			ASSERT_TRUE(std::isfinite(x.accuracy.value()) && x.accuracy.value() > 0.0)
+				<< poison << " reading " << k;
+		}
+	}
+}
+
+TEST(Pipeline, BlockModeRejectsTheHugeSampleToo)
+{
+	const poisoned_run r = run_with(1e200, averaging_mode::block);
+	EXPECT_EQ(r.rejected, 1u);
+	ASSERT_EQ(r.readings.size(), 99u); // 9999 samples: 99 complete blocks of 100
+	for (const reading &x : r.readings) {
+		ASSERT_TRUE(x.valid);
+		ASSERT_NEAR(x.pitch.value(), -7.0, 0.2);
+	}
+}
+
+TEST(Pipeline, ANaNIsNeverAValidReading)
+{
+	pipeline p;
+	EXPECT_FALSE(p.current_reading().valid) << "no sample yet";
+	sample s;
+	s.accel = {g_force(std::nan("")), g_force(0.0), g_force(1.0)};
+	p.push(s);
+	EXPECT_FALSE(p.current_reading().valid) << "only a rejected sample";
+	EXPECT_EQ(p.current_reading().averaged, 0u);
+	// A calibration that yields NaN (a store refuses it; this is the last line).
+	calibration bad;
+	bad.steps = step_zero;
+	bad.axis[0].gain.c = std::nan("");
+	p.set_calibration(bad);
+	s.accel = {g_force(0.0), g_force(0.0), g_force(1.0)};
+	p.push(s);
+	const reading r = p.current_reading();
+	EXPECT_EQ(r.averaged, 1u);
+	EXPECT_FALSE(r.valid);
+	p.reset();
+	EXPECT_EQ(p.rejected(), 0u);
+}
+
+TEST(Pipeline, AveragingBeyondItsBoundIsRefused)
+{
+	pipeline_config cfg;
+	cfg.average_n = max_average_n;
+	EXPECT_NO_THROW(pipeline{cfg});
+	cfg.average_n = max_average_n + 1;
+	EXPECT_THROW(pipeline{cfg}, error);
 }

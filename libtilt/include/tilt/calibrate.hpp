@@ -11,6 +11,7 @@
 
 #include "tilt/calibration.hpp"
 #include "tilt/capture.hpp"
+#include "tilt/part_model.hpp"
 #include "tilt/units.hpp"
 
 namespace tilt {
@@ -33,9 +34,10 @@ struct calibrate_options {
 	unsigned accel_axes = 3;
 	// Captures within ± this of each other form one temperature point.
 	celsius cluster_tolerance{3.0};
-	// A capture whose mean is farther than this from its position's expected
-	// vector (any axis) is refused: the part was held the wrong way.
-	g_force orientation_tolerance{0.3};
+	// The part's specified limits (default: Table 1 of the ADXC150x). A capture
+	// farther from its position's expected vector than they allow (any axis, see
+	// orientation_check.hpp) is refused with implausible_capture_error.
+	error_model limits{};
 	// ISO 8601 time stored in `created`; empty means now (UTC).
 	std::string created;
 };
@@ -50,7 +52,11 @@ struct temperature_cluster {
 [[nodiscard]] std::vector<temperature_cluster>
 cluster_temperatures(const std::vector<capture_result> &captures, celsius tolerance);
 
-// Throws tilt::calibration_error naming what is missing or inconsistent.
+// Throws tilt::calibration_error naming what is missing or inconsistent, and its
+// subclass implausible_capture_error for a capture that does not match its
+// position. Captures without a measured temperature (temperature_known false)
+// calibrate at no temperature point: no compensation, temperature_points empty;
+// mixing them with measured ones is refused.
 [[nodiscard]] calibration calibrate(const std::vector<capture_result> &captures,
 				    const calibrate_options &options);
 

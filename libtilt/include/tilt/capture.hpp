@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "tilt/averaging.hpp"
+#include "tilt/physical_range.hpp"
 #include "tilt/sample.hpp"
 #include "tilt/stationarity.hpp"
 #include "tilt/units.hpp"
@@ -52,6 +53,9 @@ struct capture_config {
 	stationarity_config stationarity{};
 	// Continuous motion longer than this fails the capture (sample time).
 	std::chrono::nanoseconds motion_timeout = std::chrono::seconds(30);
+	// Samples beyond it are rejected (counted, never averaged, never seen by
+	// the stationarity detector).
+	physical_range range{};
 };
 
 // The reduced capture: what calibrate() consumes.
@@ -60,9 +64,14 @@ struct capture_result {
 	std::array<g_force, 3> mean{}; // raw (uncalibrated) accelerometer, sensor frame
 	unsigned accel_axes = 3;
 	celsius temperature{25.0};     // mean over the capture
+	// False when the source has no temperature sensor (a capture file without
+	// temp_c): `temperature` is then a placeholder nobody measured, and the
+	// calibration gets no temperature point from this capture.
+	bool temperature_known = true;
 	std::array<milli_g, 3> noise_rms{}; // per-sample rms per axis
 	std::size_t samples = 0;
 	std::size_t restarts = 0;      // times motion restarted the capture
+	std::size_t rejected = 0;      // samples beyond the physical range, dropped
 	friend bool operator==(const capture_result &, const capture_result &) = default;
 };
 
@@ -73,6 +82,7 @@ struct capture_progress {
 	std::size_t done = 0;  // stationary samples collected in the current attempt
 	std::size_t total = 0;
 	std::size_t restarts = 0;
+	std::size_t rejected = 0; // samples beyond the physical range, dropped
 };
 
 class orientation_capture {
@@ -83,7 +93,8 @@ public:
 			    std::chrono::nanoseconds motion_timeout = std::chrono::seconds(30));
 
 	// Feed one sample. Samples in motion are discarded and motion restarts the
-	// count; after done or failed further samples are ignored.
+	// count; samples beyond cfg.range are dropped and counted; after done or
+	// failed further samples are ignored.
 	capture_progress push(const sample &s);
 
 	[[nodiscard]] capture_progress progress() const;
@@ -102,6 +113,7 @@ private:
 	block_mean<4> acc_; // x, y, z, temperature
 	capture_state state_ = capture_state::running;
 	std::size_t restarts_ = 0;
+	std::size_t rejected_ = 0;
 	unsigned axes_ = 3;
 	bool moving_ = false;
 	std::chrono::nanoseconds motion_since_{};

@@ -22,6 +22,7 @@
 #include "tilt/accuracy.hpp"
 #include "tilt/averaging.hpp"
 #include "tilt/calibration.hpp"
+#include "tilt/physical_range.hpp"
 #include "tilt/reading.hpp"
 #include "tilt/sample.hpp"
 #include "tilt/stationarity.hpp"
@@ -34,9 +35,13 @@ enum class averaging_mode {
 	block,   // mean of consecutive blocks of n samples, updated every n samples
 };
 
+// The longest mean the pipeline keeps (its running window is allocated whole):
+// 10^5 samples, 100 s at 1 kHz, 2.4 MB.
+inline constexpr std::size_t max_average_n = 100000;
+
 struct pipeline_config {
 	averaging_mode mode = averaging_mode::running;
-	std::size_t average_n = 100;
+	std::size_t average_n = 100; // 1..max_average_n (0 counts as 1)
 	stationarity_config stationarity{};
 	// Sensor frame → vehicle frame (IIO in_accel_mount_matrix, see mount.hpp).
 	matrix3 mount = identity3;
@@ -44,18 +49,24 @@ struct pipeline_config {
 	// temperature moved by more than this since the last evaluation.
 	celsius coefficient_step{0.05};
 	accuracy_model accuracy{};
+	// Samples beyond it are rejected before anything sees them (see
+	// physical_range.hpp): one corrupt row must not poison the sums.
+	physical_range range{};
 };
 
 class pipeline {
 public:
+	// Throws tilt::error for an average_n beyond max_average_n.
 	explicit pipeline(const pipeline_config &cfg = {}, const calibration &cal = {});
 
 	// One sample in. Returns true when a new complete mean is available: every
 	// sample once the running window is full, once per block in block mode.
+	// A sample beyond config().range is counted in rejected() and otherwise
+	// ignored (returns false).
 	bool push(const sample &s);
 
 	// The reading of the current mean; before any sample, a default reading with
-	// averaged == 0. In block mode the last completed block (the partial block
+	// averaged == 0 and valid false. In block mode the last completed block (the partial block
 	// before the first one completes).
 	[[nodiscard]] reading current_reading() const;
 
@@ -69,7 +80,10 @@ public:
 	void reset();
 
 	[[nodiscard]] const pipeline_config &config() const { return cfg_; }
+	// Samples taken in (rejected ones not included).
 	[[nodiscard]] std::uint64_t samples() const { return samples_; }
+	// Samples rejected as beyond the physical range since construction or reset().
+	[[nodiscard]] std::uint64_t rejected() const { return rejected_; }
 	[[nodiscard]] std::uint64_t motion_events() const { return detector_.motion_events(); }
 	// Corrected sensor-frame accelerometer of the current mean (g).
 	[[nodiscard]] std::array<g_force, 3> mean_accel() const;
@@ -104,6 +118,7 @@ private:
 	double yaw_rate_ = 0.0;
 	unsigned axes_ = 3;
 	std::uint64_t samples_ = 0;
+	std::uint64_t rejected_ = 0;
 };
 
 } // namespace tilt

@@ -19,6 +19,9 @@ struct reading {
 	bool stationary = false;     // the mean holds no sample taken in motion
 	std::size_t averaged = 0;    // samples in the mean
 	milli_g noise_rms{};         // per-sample rms noise measured now
+	// A mean exists and gave finite angles and accuracy. A publisher shows
+	// nothing else as a measurement (before the first sample, after a reset).
+	bool valid = false;
 };
 
 } // namespace tilt
