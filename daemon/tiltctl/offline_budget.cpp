@@ -131,6 +131,10 @@ void run_budget(const budget_options &o, context &ctx)
 
 } // namespace
 
+// Beyond this the noise term is 0.0 mg in every digit printed; a negative
+// number would wrap to 2^64 - 1 in the std::size_t.
+constexpr std::size_t max_averaging = 1000000000;
+
 void add_budget_command(CLI::App &app, context &ctx)
 {
 	auto o = std::make_shared<budget_options>();
@@ -147,7 +151,8 @@ void add_budget_command(CLI::App &app, context &ctx)
 					    "Offset variation over temperature, stress, ageing (mg)"));
 	o->custom.push_back(cmd->add_option("--noise-rms-mg", o->noise_rms_mg,
 					    "Noise per sample, rms (mg)"));
-	o->custom.push_back(cmd->add_option("--averaging", o->averaging, "Samples averaged (n >= 1)"));
+	o->custom.push_back(cmd->add_option("--averaging", o->averaging, "Samples averaged (n >= 1)")
+				    ->check(CLI::Range(std::size_t{1}, max_averaging)));
 	o->k_opt = cmd->add_option("--k", o->k, "Peak noise factor: peak = k * rms / sqrt(n)");
 	o->runs_opt = cmd->add_option("--runs", o->runs,
 				      "Runs over the lifetime (M): derive k from --exceedances");

@@ -130,6 +130,9 @@ void run_calibrate(const calibrate_options &o, context &ctx)
 
 } // namespace
 
+// A day at 1 kHz; a negative number would wrap to 2^64 - 1 in the std::size_t.
+constexpr std::size_t max_samples = 100000000;
+
 void add_calibrate_command(CLI::App &app, context &ctx)
 {
 	auto o = std::make_shared<calibrate_options>();
@@ -148,10 +151,15 @@ void add_calibrate_command(CLI::App &app, context &ctx)
 	cmd->add_option("--model", o->model, "Expected model; files of another model are refused");
 	cmd->add_option("--serial", o->serial, "Expected serial; files of another part are refused");
 	cmd->add_option("--samples", o->samples,
-			"Stationary samples to average per capture (default: every row)");
+			"Stationary samples to average per capture (default: every row)")
+		->check(CLI::Range(std::size_t{1}, max_samples));
 	cmd->add_option("-o,--output", o->output, "Calibration file to write");
 	cmd->add_option("--created", o->created, "ISO 8601 time to store (default: now)");
-	cmd->callback([o, &ctx] { run_calibrate(*o, ctx); });
+	refuse_options_as_values(*cmd);
+	cmd->callback([o, &ctx, cmd] {
+		refuse_empty_values(*cmd);
+		run_calibrate(*o, ctx);
+	});
 }
 
 } // namespace tiltctl

@@ -5,6 +5,7 @@
 
 #include "tilt/capture_file.hpp"
 #include "tilt/error.hpp"
+#include "tilt/orientation_check.hpp"
 
 namespace tiltctl {
 
@@ -29,8 +30,11 @@ void agree(std::string &known, const std::string &found, const char *what, const
 tilt::capture_result reduce_capture_file(const std::string &path, const std::string &position,
 					 std::size_t samples, part_of_captures &part)
 {
-	tilt::capture_metadata meta;
-	const std::vector<tilt::sample> rows = tilt::read_capture(path, &meta);
+	tilt::capture_reader reader(path);
+	std::vector<tilt::sample> rows;
+	for (tilt::sample s; reader.next(s);)
+		rows.push_back(s);
+	const tilt::capture_metadata &meta = reader.metadata();
 	const std::string where_text = position.empty() ? meta.position : position;
 	if (where_text.empty())
 		throw tilt::calibration_error(path + ": the file names no position (no '# position=' "
@@ -75,9 +79,20 @@ tilt::capture_result reduce_capture_file(const std::string &path, const std::str
 		throw tilt::calibration_error(
 			path + ": only " + std::to_string(cap.progress().done) + " of " +
 			std::to_string(n) + " samples needed were stationary (the part moved " +
-			std::to_string(cap.progress().restarts) +
-			" times): capture again, or pass a smaller --samples");
-	return cap.result();
+			std::to_string(cap.progress().restarts) + " times" +
+			(cap.progress().rejected ? ", " + std::to_string(cap.progress().rejected) +
+							   " samples were beyond the part's range"
+						 : std::string()) +
+			"): capture again, or pass a smaller --samples");
+	tilt::capture_result r = cap.result();
+	// A file without temp_c: the 25 °C in its samples is a placeholder.
+	r.temperature_known = reader.has_temperature();
+	try {
+		tilt::check_orientation(r, axes);
+	} catch (const tilt::implausible_capture_error &e) {
+		throw tilt::implausible_capture_error(path + ": " + e.what());
+	}
+	return r;
 }
 
 } // namespace tiltctl

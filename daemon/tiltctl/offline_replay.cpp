@@ -13,6 +13,7 @@
 #include "offline_commands.hpp"
 #include "offline_support.hpp"
 #include "tilt/error.hpp"
+#include "tilt/message_text.hpp"
 #include "tilt/mount.hpp"
 #include "tilt/pipeline.hpp"
 #include "tilt/replay_backend.hpp"
@@ -97,6 +98,7 @@ void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
 	const auto true_pitch = metadata_number(meta, "pitch_deg");
 	const auto true_roll = metadata_number(meta, "roll_deg");
 	const auto &cal = p.current_calibration();
+	const bool has_temperature = src.info().has_temperature;
 	if (ctx.json) {
 		nlohmann::json doc{{"capture", src.info().description},
 				   {"calibration", tilt::steps_to_string(cal.steps)},
@@ -105,8 +107,10 @@ void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
 				   {"pitch_deg", r.pitch.value()},
 				   {"roll_deg", r.roll.value()},
 				   {"accuracy_deg", r.accuracy.value()},
-				   {"temperature_c", r.temperature.value()},
-				   {"stationary", r.stationary}};
+				   {"temperature_c", has_temperature ? nlohmann::json(r.temperature.value())
+								     : nlohmann::json(nullptr)},
+				   {"stationary", r.stationary},
+				   {"rejected", p.rejected()}};
 		if (true_pitch)
 			doc["pitch_error_deg"] = r.pitch.value() - *true_pitch;
 		if (true_roll)
@@ -114,10 +118,16 @@ void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
 		print_offline_json(doc);
 		return;
 	}
-	std::printf("%s, %s: pitch %+.3f°, roll %+.3f° ±%.3f° (mean of %zu samples, %.1f °C%s)\n",
+	char temp[32] = "no temperature";
+	if (has_temperature)
+		std::snprintf(temp, sizeof temp, "%.1f °C", r.temperature.value());
+	std::printf("%s, %s: pitch %+.3f°, roll %+.3f° ±%.3f° (mean of %zu samples, %s%s)\n",
 		    src.info().description.c_str(), tilt::steps_to_string(cal.steps).c_str(),
-		    r.pitch.value(), r.roll.value(), r.accuracy.value(), r.averaged,
-		    r.temperature.value(), r.stationary ? "" : ", moving");
+		    r.pitch.value(), r.roll.value(), r.accuracy.value(), r.averaged, temp,
+		    r.stationary ? "" : ", moving");
+	if (p.rejected() > 0)
+		std::printf("  %llu samples beyond the part's range rejected\n",
+			    static_cast<unsigned long long>(p.rejected()));
 	if (true_pitch && true_roll)
 		std::printf("  true pitch %+.3f°, roll %+.3f°: error %+.3f°, %+.3f°\n", *true_pitch,
 			    *true_roll, r.pitch.value() - *true_pitch, r.roll.value() - *true_roll);
@@ -126,15 +136,13 @@ void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
 void run_replay(const replay_options &o, context &ctx)
 {
 	tilt::pipeline_config cfg;
-	if (o.average < 1)
-		throw usage_error("--average must be at least 1 sample");
 	cfg.average_n = o.average;
 	if (o.mode == "running")
 		cfg.mode = tilt::averaging_mode::running;
 	else if (o.mode == "block")
 		cfg.mode = tilt::averaging_mode::block;
 	else
-		throw usage_error("--mode must be running or block, not '" + o.mode + "'");
+		throw usage_error("--mode must be running or block, not " + tilt::quoted_text(o.mode));
 	if (!o.mount.empty()) {
 		try {
 			cfg.mount = tilt::parse_mount_matrix(o.mount);
@@ -159,6 +167,15 @@ void run_replay(const replay_options &o, context &ctx)
 			throw tilt::store_error(o.calibration + ": calibration of a " +
 						std::to_string(cal.accel_axes) + "-axis part, capture of a " +
 						std::to_string(src.info().accel_axes) + "-axis one");
+		// Temperature compensation needs the temperature: evaluated at a 25 °C
+		// nobody measured it would be a silent guess.
+		if (!src.info().has_temperature &&
+		    (cal.steps & (tilt::step_temp_offset | tilt::step_temp_gain)))
+			throw tilt::error(o.capture + ": the capture has no temperatures (temp_c is "
+						      "empty), but the calibration " + o.calibration +
+					  " compensates temperature (" +
+					  tilt::steps_to_string(cal.steps) +
+					  "): replay a capture with temperatures");
 	}
 	tilt::pipeline p(cfg, cal);
 
@@ -195,16 +212,25 @@ void add_replay_command(CLI::App &app, context &ctx)
 	cmd->add_option("-c,--calibration", o->calibration,
 			"Calibration file (tiltctl calibrate); none: uncalibrated");
 	cmd->add_option("-o,--output", o->output, "CSV file of readings (default stdout)");
-	cmd->add_option("--average", o->average, "Samples averaged per reading")->capture_default_str();
+	// The running mean keeps its window: 10^5 samples (tiltd's largest
+	// averaging) is 2.4 MB, where 2^32 - 1 would be 100 GB.
+	cmd->add_option("--average", o->average, "Samples averaged per reading")
+		->capture_default_str()
+		->check(CLI::Range(std::size_t{1}, tilt::max_average_n));
 	cmd->add_option("--mode", o->mode, "running (every sample) or block (every --average)")
 		->capture_default_str();
 	cmd->add_option("--every", o->every,
-			"Write every Nth reading (default: one per --average samples)");
+			"Write every Nth reading (default: one per --average samples)")
+		->check(CLI::Range(std::size_t{1}, std::size_t{1000000000}));
 	cmd->add_option("--mount", o->mount, "Mount matrix \"a,b,c; d,e,f; g,h,i\" (sensor → vehicle)");
 	cmd->add_flag("--summary", o->summary,
 		      "Print the last reading (and its error when the capture knows the true "
 		      "angles) instead of the rows; with -o the rows still go to the file");
-	cmd->callback([o, &ctx] { run_replay(*o, ctx); });
+	refuse_options_as_values(*cmd);
+	cmd->callback([o, &ctx, cmd] {
+		refuse_empty_values(*cmd);
+		run_replay(*o, ctx);
+	});
 }
 
 } // namespace tiltctl

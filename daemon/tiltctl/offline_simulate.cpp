@@ -245,6 +245,10 @@ void run_simulate(const simulate_options &o, context &ctx)
 
 } // namespace
 
+// 10^8 samples is a day at 1 kHz; a negative number would wrap to 2^64 - 1
+// in the std::size_t and write for ever.
+constexpr std::size_t max_samples = 100000000;
+
 void add_simulate_command(CLI::App &app, context &ctx)
 {
 	auto o = std::make_shared<simulate_options>();
@@ -264,7 +268,9 @@ void add_simulate_command(CLI::App &app, context &ctx)
 	cmd->add_option("--temperature", o->temperature, "Die temperature, -40..105 °C")
 		->capture_default_str();
 	cmd->add_option("--temperature-ramp", o->temperature_ramp, "Temperature change, °C per minute");
-	cmd->add_option("--samples", o->samples, "Samples per capture")->capture_default_str();
+	cmd->add_option("--samples", o->samples, "Samples per capture")
+		->capture_default_str()
+		->check(CLI::Range(std::size_t{1}, max_samples));
 	cmd->add_option("--rate", o->rate, "Output data rate, Hz")->capture_default_str();
 	cmd->add_option("--vibration", o->vibration_g, "Vibration amplitude on every axis, g");
 	cmd->add_option("--vibration-hz", o->vibration_hz, "Vibration frequency, Hz")
@@ -286,7 +292,12 @@ void add_simulate_command(CLI::App &app, context &ctx)
 			"Roll captures (degrees left side up, about x) of --calibration-set "
 			"for the linearity fit of y; empty for none")
 		->capture_default_str();
-	cmd->callback([o, &ctx] { run_simulate(*o, ctx); });
+	refuse_options_as_values(*cmd);
+	cmd->callback([o, &ctx, cmd] {
+		// An empty angle list is "no such captures"; any other empty value a slip.
+		refuse_empty_values(*cmd, {"--angles", "--roll-angles"});
+		run_simulate(*o, ctx);
+	});
 }
 
 } // namespace tiltctl

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "commands.hpp"
+#include "tilt/message_text.hpp"
 
 namespace tiltctl {
 
@@ -14,8 +15,8 @@ unsigned axes_of_model(std::string_view model)
 		return 2;
 	if (model == "adxc1501")
 		return 3;
-	throw usage_error("unknown model '" + std::string(model) +
-			  "' (use adxc1500, 2-axis, or adxc1501, 3-axis)");
+	throw usage_error("unknown model " + tilt::quoted_text(model) +
+			  " (use adxc1500, 2-axis, or adxc1501, 3-axis)");
 }
 
 std::vector<double> parse_number_list(std::string_view text, std::string_view option)
@@ -31,8 +32,8 @@ std::vector<double> parse_number_list(std::string_view text, std::string_view op
 		const auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
 		if (item.empty() || ec != std::errc() || ptr != item.data() + item.size() ||
 		    !std::isfinite(v))
-			throw usage_error(std::string(option) + ": '" + std::string(item) +
-					  "' is not a number (expected a list like 25,85,-40)");
+			throw usage_error(std::string(option) + ": " + tilt::quoted_text(item) +
+					  " is not a number (expected a list like 25,85,-40)");
 		out.push_back(v);
 		start = end + 1;
 	}
@@ -52,6 +53,42 @@ std::string metadata_value(const tilt::capture_metadata &meta, std::string_view 
 		if (k == key)
 			return v;
 	return {};
+}
+
+void refuse_options_as_values(CLI::App &cmd)
+{
+	const CLI::Validator not_an_option(
+		[](std::string &value) -> std::string {
+			if (value.rfind("--", 0) == 0)
+				return "got the option " + tilt::quoted_text(value) +
+				       " as the value (after an empty \"--name=\"?); give the value";
+			// "-o=FILE" hands CLI11 the value "=FILE": a short option takes none.
+			if (value.rfind('=', 0) == 0)
+				return "got " + tilt::quoted_text(value) +
+				       ": a short option takes its value without '=' (-o FILE, --output=FILE)";
+			return {};
+		},
+		"", "not an option");
+	for (CLI::Option *opt : cmd.get_options())
+		if (opt->nonpositional() && opt->get_type_name() == "TEXT")
+			opt->check(not_an_option);
+}
+
+void refuse_empty_values(const CLI::App &cmd, std::initializer_list<std::string_view> may_be_empty)
+{
+	for (const CLI::Option *opt : cmd.get_options()) {
+		if (opt->count() == 0)
+			continue;
+		bool allowed = false;
+		for (const auto name : may_be_empty)
+			allowed = allowed || opt->check_lname(std::string(name.substr(name.find_first_not_of('-'))));
+		if (allowed)
+			continue;
+		for (const auto &r : opt->results())
+			if (r.empty())
+				throw usage_error(opt->get_name(false, true) +
+						  " needs a value; it was given empty");
+	}
 }
 
 std::string format_number(double v)

@@ -115,6 +115,14 @@ case_simulate_errors() {
 	expect_rc 2 "zero samples" 'samples' -- tc simulate --samples 0 -o "$work/x.csv"
 	expect_rc 1 "unwritable output" 'cannot|create|open' -- tc simulate -o "$work/no/such/dir/x.csv"
 	[ ! -e "$work/x.csv" ] && ok "nothing written on errors" || fail "a file was written"
+
+	# "--angles=" must not take the next option for its value.
+	expect_rc 2 "--angles= does not swallow --seed" 'got the option .--seed.' -- \
+		tc simulate --calibration-set "$work/e" --angles= --seed 3
+	expect_rc 2 "-o '' refused" 'needs a value' -- tc simulate --position +x -o ''
+	expect_rc 2 "--samples -1 refused" 'samples' -- tc simulate --samples -1 -o "$work/x.csv"
+	[ ! -e "$work/e" ] && [ ! -e "$work/x.csv" ] && ok "nothing written on option errors" ||
+		fail "an option error wrote files"
 }
 
 case_calibrate() {
@@ -167,6 +175,37 @@ case_calibrate_errors() {
 	cp "$work/keep.json" "$work/keep.orig"
 	tc calibrate "$work/set/t25_+x.csv" --position +y -o "$work/keep.json" >/dev/null 2>&1
 	cmp -s "$work/keep.json" "$work/keep.orig" && ok "previous calibration intact" || fail "previous calibration changed"
+
+	# -o naming a FIFO or a symlink to a device is refused, and the node is left
+	# as it was (as root, -o /dev/null used to replace /dev/null with a file).
+	mkfifo "$work/fifo"
+	expect_rc 1 "-o FIFO refused" 'fifo: it is a FIFO, not a regular file' -- tc calibrate "$work/set/t25_+z.csv" -o "$work/fifo"
+	[ -p "$work/fifo" ] && ok "the FIFO is still a FIFO" || fail "the FIFO was replaced"
+	ln -s /dev/null "$work/null"
+	expect_rc 1 "-o symlink to a device refused" 'null: it is a symbolic link to a character device' -- tc calibrate "$work/set/t25_+z.csv" -o "$work/null"
+	[ "$(readlink "$work/null")" = /dev/null ] && ok "the symlink still names the device" || fail "the symlink was replaced"
+	mkdir "$work/dir.json"
+	expect_rc 1 "-o directory refused" 'it is a directory' -- tc calibrate "$work/set/t25_+z.csv" -o "$work/dir.json"
+	[ -z "$(find "$work" -maxdepth 1 -name '.*.tmp-*')" ] && ok "no temp file left behind" || fail "a temp file was left behind"
+
+	# A part 5° nose up is no level: refused naming the axis and how far off.
+	tc simulate --ideal --pitch 5 --samples 300 -o "$work/p5.csv"
+	expect_rc 1 "5° off level refused as level" "axis x .* 87\.2 mg off" -- \
+		tc calibrate "$work/p5.csv" --position level -o "$work/x.json"
+	tc simulate --ideal --pitch 1 --samples 300 -o "$work/p1.csv"
+	expect_rc 0 "1° off level accepted" -- tc calibrate "$work/p1.csv" --position level -o "$work/p1.json"
+	expect_rc 2 "--samples -1 refused" 'samples' -- tc calibrate --samples -1 "$work/set/t25_+z.csv" -o "$work/x.json"
+	expect_rc 2 "--output= does not swallow --method" 'got the option|File does not exist: zero' -- \
+		tc calibrate "$work/set/t25_+z.csv" --output= --method zero
+	expect_rc 2 "-o=FILE refused" "short option" -- tc calibrate "$work/set/t25_+z.csv" -o="$work/x.json"
+	# Without temp_c there is no temperature point, and no 25 °C pretending one.
+	awk -F, 'BEGIN { OFS = "," } /^#/ || $1 == "time_s" { print; next } { $6 = ""; print }' \
+		"$work/set/t25_+z.csv" >"$work/notemp.csv"
+	tc --json calibrate "$work/notemp.csv" -o "$work/nt.json" |
+		json_check "no temp_c: no temperature point" 'd["temperature_points_c"] == [] and d["steps"] == "zero"'
+	expect_rc 1 "temp_c in one capture, not in another" 'no temperature' -- \
+		tc calibrate "$work/set/t25_+x.csv" "$work/notemp.csv" -o "$work/x.json"
+	[ ! -e "$work/x.json" ] && ok "no calibration written on these errors" || fail "a calibration was written"
 }
 
 case_replay() {
@@ -219,6 +258,51 @@ case_replay_errors() {
 	printf 'time_s,accel_x_g,accel_y_g,accel_z_g,anglvel_z_dps,temp_c\n0.0,0,0,1,0,25\n0.0,0,0,1,0,25\n' >"$work/dup.csv"
 	expect_rc 1 "time not rising" 'dup\.csv:3' -- tc replay "$work/dup.csv"
 	expect_rc 1 "unwritable output" -- tc replay "$work/m.csv" -o "$work/no/dir/r.csv"
+
+	# A failing replay leaves -o FILE as it was, not overwritten with partial rows.
+	echo "the previous readings" >"$work/keep.csv"
+	expect_rc 1 "failing replay with -o" 'dup\.csv:3' -- tc replay "$work/dup.csv" -o "$work/keep.csv" --every 1 --average 1
+	[ "$(cat "$work/keep.csv")" = "the previous readings" ] && ok "-o FILE intact after a failed replay" ||
+		fail "-o FILE changed by a failed replay"
+	mkfifo "$work/rows.fifo"
+	expect_rc 1 "-o FIFO refused" 'it is a FIFO, not a regular file' -- tc replay "$work/m.csv" -o "$work/rows.fifo"
+	[ -p "$work/rows.fifo" ] && ok "the FIFO is still a FIFO" || fail "the FIFO was replaced"
+	[ -z "$(find "$work" -maxdepth 1 -name '.*.tmp-*')" ] && ok "no temp file left behind" || fail "a temp file was left behind"
+
+	# Allocation bounded: a usage error (exit 2), never bad_alloc.
+	expect_rc 2 "--average 4294967295 refused" 'average.*100000' -- tc replay "$work/m.csv" --average 4294967295
+	expect_rc 2 "--average 100000000 refused" 'average' -- tc replay "$work/m.csv" --average 100000000
+	expect_rc 2 "-c '' refused" 'calibration needs a value' -- tc replay "$work/m.csv" -c ''
+	expect_rc 2 "-c then an option refused" 'got the option' -- tc replay "$work/m.csv" -c --summary
+	# Error messages quote a field short and escaped.
+	{
+		printf 'time_s,accel_x_g,accel_y_g,accel_z_g,anglvel_z_dps,temp_c\n0,0,'
+		head -c 1048576 /dev/zero | tr '\0' 'x'
+		printf '\033[2J,1,0,25\n'
+	} >"$work/long.csv"
+	local out
+	out=$(tc replay "$work/long.csv" 2>&1)
+	[ "$?" -eq 1 ] && [ "${#out}" -lt 400 ] && grep -q '(1048580 bytes)' <<<"$out" &&
+		! grep -q $'\033' <<<"$out" && ok "1 MB field: short, escaped message" ||
+		fail "1 MB field: ${#out} bytes of message"
+	# One huge row in 10 000 poisons nothing: rejected and counted.
+	tc simulate --seed 9 --pitch 3 --roll -2 --samples 10000 -o "$work/m10k.csv"
+	for big in 1e308 1e200; do
+		awk -F, -v big="$big" 'BEGIN { OFS = "," } /^#/ || $1 == "time_s" { print; next }
+			{ if (++n == 5000) $2 = big; print }' "$work/m10k.csv" >"$work/big.csv"
+		tc --json replay "$work/big.csv" --summary -o "$work/big_rows.csv" |
+			json_check "$big row: rejected, reading right and stationary" \
+				'd["rejected"] == 1 and abs(d["pitch_error_deg"]) < 0.3 and abs(d["roll_error_deg"]) < 0.3 and d["stationary"]'
+		awk -F, 'NR > 1 { if ($2 !~ /^-?[0-9.]+$/ || $4 !~ /^[0-9.]+$/ || $2 + 0 < 2.5 || $2 + 0 > 3.5 || $6 != 1) bad = 1 } END { exit bad }' \
+			"$work/big_rows.csv" && ok "$big row: every row finite, near 3°, stationary" ||
+			fail "$big row: a row is NaN, off or moving"
+	done
+	# A capture without temperatures and a temperature-compensated calibration.
+	awk -F, 'BEGIN { OFS = "," } /^#/ || $1 == "time_s" { print; next } { $6 = ""; print }' \
+		"$work/m.csv" >"$work/notemp.csv"
+	expect_rc 1 "no temp_c with temperature compensation refused" 'no temperatures' -- \
+		tc replay "$work/notemp.csv" -c "$work/cal.json"
+	tc --json replay "$work/notemp.csv" --summary | json_check "no temp_c: temperature null" 'd["temperature_c"] is None'
 }
 
 # A misnamed case is a failure, not a pass with "command not found".
