@@ -15,34 +15,54 @@
 //   temps=C1/C2/...       die temperatures: it starts at C1, SIGUSR2 moves it to the
 //                         next one over 1.5 s (cyclic)
 // steps excludes pitch, roll, gravity and demo; temps excludes temp and ramp.
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
+#include "dummy_scenario.hpp"
 #include "dummy_steering.hpp"
 #include "manager.hpp"
 #include "tilt/dummy_backend.hpp"
 #include "tilt/error.hpp"
 #include "tilt/iio_backend.hpp"
+#include "tilt/message_text.hpp"
 #include "tilt/replay_backend.hpp"
 
 namespace tiltd {
 
 namespace {
 
-double number(const std::string &key, const std::string &v)
+// A finite number within lo..hi: "nan", "inf" and 1e999 are no pose or time.
+double number(const std::string &key, const std::string &v, double lo, double hi)
 {
 	char *end = nullptr;
 	const double d = std::strtod(v.c_str(), &end);
-	if (v.empty() || *end != '\0')
-		throw tilt::backend_error("dummy scenario: " + key + "=" + v + " is not a number");
+	if (v.empty() || *end != '\0' || !std::isfinite(d))
+		throw tilt::backend_error("dummy scenario: " + key + "=" + tilt::escaped_text(v) +
+					  " is not a number");
+	if (d < lo || d > hi) {
+		std::ostringstream range;
+		range << lo << ".." << hi;
+		throw tilt::backend_error("dummy scenario: " + key + "=" + tilt::escaped_text(v) +
+					  " is outside " + range.str());
+	}
 	return d;
 }
 
+// Seconds of sample time, more than 0 and at most a year (nanoseconds overflow
+// near 292 years).
 std::chrono::nanoseconds seconds(const std::string &key, const std::string &v)
 {
-	return std::chrono::duration_cast<std::chrono::nanoseconds>(
-		std::chrono::duration<double>(number(key, v)));
+	const double s = number(key, v, 0.0, 365.0 * 24 * 3600);
+	if (s <= 0.0)
+		throw tilt::backend_error("dummy scenario: " + key + "=" + tilt::escaped_text(v) +
+					  " must be more than 0 s");
+	return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
 }
+
+// The die temperatures the simulated part is specified for.
+constexpr double temp_lo = -40.0;
+constexpr double temp_hi = 105.0;
 
 // A/B/C, each parsed by `one`.
 template <class F>
@@ -53,8 +73,8 @@ void each_step(const std::string &key, const std::string &value, F &&one)
 	std::size_t n = 0;
 	while (std::getline(in, v, '/')) {
 		if (v.empty())
-			throw tilt::backend_error("dummy scenario: " + key + "=" + value +
-						  " has an empty step");
+			throw tilt::backend_error("dummy scenario: " + key + "=" +
+						  tilt::escaped_text(value) + " has an empty step");
 		one(v);
 		++n;
 	}
@@ -90,10 +110,10 @@ tilt::dummy_config parse_spec(const std::string &spec, unsigned long seed, doubl
 			c.scenario = tilt::demo_scenario();
 			fixed_orientation = true;
 		} else if (key == "pitch") {
-			c.start.pitch = tilt::degrees(number(key, value));
+			c.start.pitch = tilt::degrees(number(key, value, -90.0, 90.0));
 			fixed_orientation = true;
 		} else if (key == "roll") {
-			c.start.roll = tilt::degrees(number(key, value));
+			c.start.roll = tilt::degrees(number(key, value, -180.0, 180.0));
 			fixed_orientation = true;
 		} else if (key == "steps") {
 			steps.positions.clear();
@@ -101,14 +121,14 @@ tilt::dummy_config parse_spec(const std::string &spec, unsigned long seed, doubl
 				try {
 					steps.positions.push_back(tilt::parse_position(v));
 				} catch (const tilt::error &e) {
-					throw tilt::backend_error("dummy scenario: steps=" + value + ": " +
-								  e.what());
+					throw tilt::backend_error("dummy scenario: steps=" +
+								  tilt::escaped_text(value) + ": " + e.what());
 				}
 			});
 		} else if (key == "temps") {
 			steps.temperatures.clear();
 			each_step(key, value, [&](const std::string &v) {
-				steps.temperatures.emplace_back(number(key, v));
+				steps.temperatures.emplace_back(number(key, v, temp_lo, temp_hi));
 			});
 		} else if (key == "gravity") {
 			fixed_orientation = true;
@@ -119,36 +139,36 @@ tilt::dummy_config parse_spec(const std::string &spec, unsigned long seed, doubl
 			while (std::getline(gs, part, ':')) {
 				if (i == 3)
 					throw tilt::backend_error("dummy scenario: gravity needs X:Y:Z");
-				g[i++] = tilt::g_force(number(key, part));
+				g[i++] = tilt::g_force(number(key, part, -2.0, 2.0));
 			}
 			if (i != 3)
 				throw tilt::backend_error("dummy scenario: gravity needs X:Y:Z");
 			c.gravity = g;
 		} else if (key == "temp") {
-			c.temperature = tilt::celsius(number(key, value));
+			c.temperature = tilt::celsius(number(key, value, temp_lo, temp_hi));
 			fixed_temperature = true;
 		} else if (key == "ramp") {
-			c.temperature_ramp_c_per_min = number(key, value);
+			c.temperature_ramp_c_per_min = number(key, value, -100.0, 100.0);
 			fixed_temperature = true;
 		} else if (key == "vibration") {
 			const auto at = value.find('@');
 			if (at == std::string::npos)
 				throw tilt::backend_error("dummy scenario: vibration needs G@HZ");
-			const double a = number(key, value.substr(0, at));
+			const double a = number(key, value.substr(0, at), 0.0, 2.0);
 			c.vib.amplitude = {tilt::g_force(a), tilt::g_force(a), tilt::g_force(a)};
-			c.vib.frequency_hz = number(key, value.substr(at + 1));
+			c.vib.frequency_hz = number(key, value.substr(at + 1), 0.0, 50000.0);
 		} else if (key == "axes") {
-			const double a = number(key, value);
-			if (a != 2.0 && a != 3.0)
-				throw tilt::backend_error("dummy scenario: axes must be 2 or 3");
-			c.accel_axes = static_cast<unsigned>(a);
+			if (value != "2" && value != "3")
+				throw tilt::backend_error("dummy scenario: axes=" + tilt::escaped_text(value) +
+							  ": axes must be 2 or 3");
+			c.accel_axes = value == "2" ? 2 : 3;
 		} else if (key == "loss") {
 			c.device_loss_at = seconds(key, value);
 		} else if (key == "duration") {
 			c.duration = seconds(key, value);
 		} else {
-			throw tilt::backend_error("dummy scenario: unknown item '" + item +
-						  "' (known: demo, pitch, roll, gravity, temp, ramp, "
+			throw tilt::backend_error("dummy scenario: unknown item " + tilt::quoted_text(item) +
+						  " (known: demo, pitch, roll, gravity, temp, ramp, "
 						  "vibration, axes, loss, duration, steps, temps)");
 		}
 	}

@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 // tiltd's settings: defaults in one place, /etc/tiltd/tiltd.conf (INI) over them,
 // command-line options over both. A bad value in the file warns and falls back to
-// the default; a bad value on the command line is an error (exit 2).
+// the default, and so does every other problem of a line (unknown section or key,
+// a repeated key: the later wins, a NUL byte); a bad value on the command line is
+// an error (exit 2).
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -66,6 +69,11 @@ public:
 // "section.key" → value, as given on the command line.
 using overrides = std::map<std::string, std::string>;
 
+// The file tiltd reads without --config; it may be absent.
+inline constexpr const char *default_config_path = "/etc/tiltd/tiltd.conf";
+// A configuration file larger than this is refused (it is a few kB).
+inline constexpr std::uintmax_t max_config_bytes = 1024 * 1024;
+
 // Every key tiltd knows, "section.key", for documentation and --help.
 [[nodiscard]] const std::vector<std::string> &config_keys();
 
@@ -75,8 +83,9 @@ using overrides = std::map<std::string, std::string>;
 [[nodiscard]] settings resolve_settings(const std::string &ini_text, const overrides &cli,
 					std::vector<std::string> &warnings);
 
-// Reads the file; a missing file is no error (defaults apply), an unreadable one
-// is a warning.
+// Reads the file. A missing default_config_path is no error (defaults apply); any
+// other missing path, a directory, FIFO or device, or a file over max_config_bytes
+// throws config_error; an unreadable file is a warning.
 [[nodiscard]] settings load_settings(const std::string &path, const overrides &cli,
 				     std::vector<std::string> &warnings);
 

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
 #include "config.hpp"
+#include "dummy_scenario.hpp"
 
 using namespace tiltd;
 
@@ -95,18 +100,165 @@ TEST(TiltdConfig, HysteresisNotBelowTheAngleIsCorrected)
 	EXPECT_EQ(s.alarm.hysteresis, 1.0);
 }
 
-TEST(TiltdConfig, MissingFileGivesDefaultsSilently)
-{
-	std::vector<std::string> w;
-	const settings s = load_settings("/nonexistent/tiltd.conf", {}, w);
-	EXPECT_TRUE(w.empty());
-	EXPECT_EQ(s, settings{});
-}
-
 TEST(TiltdConfig, ShippedExampleParsesCleanly)
 {
 	std::vector<std::string> w;
 	const settings s = load_settings(TILT_SOURCE_DIR "/daemon/tiltd.conf", {}, w);
 	EXPECT_TRUE(w.empty()) << w.front();
 	EXPECT_EQ(s, settings{}) << "the example documents the defaults";
+}
+
+namespace {
+
+bool any_has(const std::vector<std::string> &w, const std::string &a, const std::string &b = "")
+{
+	for (const auto &m : w)
+		if (m.find(a) != std::string::npos && m.find(b) != std::string::npos)
+			return true;
+	return false;
+}
+
+// A file in a fresh temporary directory, removed with it.
+struct temp_dir {
+	std::string path;
+	temp_dir()
+	{
+		char tmpl[] = "/tmp/tiltd-config-test.XXXXXX";
+		path = mkdtemp(tmpl);
+	}
+	~temp_dir() { std::filesystem::remove_all(path); }
+	std::string write(const std::string &name, const std::string &text) const
+	{
+		const std::string p = path + "/" + name;
+		std::ofstream(p, std::ios::binary) << text;
+		return p;
+	}
+};
+
+} // namespace
+
+TEST(TiltdConfig, UnknownSectionsAndKeysWarnNamingTheLine)
+{
+	std::vector<std::string> w;
+	const settings s = resolve_settings("[output]\npublsh_rate = 5\ndeadband = 0.2\n"
+					    "[sensr]\nbackend = dummy\n",
+					    {}, w);
+	EXPECT_TRUE(any_has(w, "line 2", "unknown key 'publsh_rate' in [output]")) << w.size();
+	EXPECT_TRUE(any_has(w, "line 4", "unknown section [sensr]"));
+	EXPECT_EQ(w.size(), 2u) << "one warning for the section, not one per key";
+	EXPECT_EQ(s.deadband, 0.2);
+	EXPECT_EQ(s.backend, backend_kind::iio) << "a key of an unknown section is not applied";
+	w.clear();
+	(void)resolve_settings("sample_rate = 5\n", {}, w);
+	EXPECT_TRUE(any_has(w, "line 1", "outside any section"));
+}
+
+TEST(TiltdConfig, ARepeatedKeyKeepsTheLaterValueAndWarns)
+{
+	std::vector<std::string> w;
+	const settings s = resolve_settings("[output]\ndeadband = 0.2\npublish_rate = 4\n"
+					    "deadband = 0.3\n",
+					    {}, w);
+	EXPECT_EQ(s.deadband, 0.3);
+	EXPECT_EQ(s.publish_rate, 4.0);
+	ASSERT_EQ(w.size(), 1u);
+	EXPECT_TRUE(any_has(w, "line 4", "deadband is given again (first on line 2)")) << w.front();
+}
+
+TEST(TiltdConfig, ANulByteLosesOnlyItsLine)
+{
+	std::vector<std::string> w;
+	const std::string text = std::string("[output]") + '\0' +
+				 "\ndeadband = 0.2\n[output]\npublish_rate = 4" + '\0' +
+				 "x\naveraging = 50\n";
+	const settings s = resolve_settings(text, {}, w);
+	EXPECT_TRUE(any_has(w, "line 1", "NUL byte"));
+	EXPECT_TRUE(any_has(w, "line 4", "NUL byte"));
+	EXPECT_TRUE(any_has(w, "line 2", "outside any section"));
+	EXPECT_EQ(s.deadband, settings{}.deadband);
+	EXPECT_EQ(s.publish_rate, settings{}.publish_rate);
+	EXPECT_EQ(s.averaging, 50u);
+}
+
+TEST(TiltdConfig, CommentsAndByteOrderMark)
+{
+	std::vector<std::string> w;
+	const settings s = resolve_settings("\xef\xbb\xbf[output] \r\n; c\n# c\n deadband = 0.25 ; why\r\n",
+					    {}, w);
+	EXPECT_TRUE(w.empty()) << w.front();
+	EXPECT_EQ(s.deadband, 0.25);
+}
+
+TEST(TiltdConfig, ValuesInWarningsAreEscapedAndShort)
+{
+	std::vector<std::string> w;
+	(void)resolve_settings("[output]\ndeadband = \x1b[31m" + std::string(5000, 'x') + "\n", {}, w);
+	ASSERT_EQ(w.size(), 1u);
+	EXPECT_LT(w.front().size(), 200u);
+	EXPECT_EQ(w.front().find('\x1b'), std::string::npos);
+	EXPECT_NE(w.front().find("\\x1b[31m"), std::string::npos) << w.front();
+}
+
+TEST(TiltdConfig, ANamedFileMustExistAndBeARegularFile)
+{
+	std::vector<std::string> w;
+	temp_dir d;
+	try {
+		(void)load_settings(d.path + "/missing.conf", {}, w);
+		FAIL() << "a missing --config was accepted";
+	} catch (const config_error &e) {
+		EXPECT_NE(std::string(e.what()).find("missing.conf does not exist"), std::string::npos)
+			<< e.what();
+	}
+	try {
+		(void)load_settings(d.path, {}, w);
+		FAIL() << "a directory was accepted as the config";
+	} catch (const config_error &e) {
+		EXPECT_NE(std::string(e.what()).find("not a regular file (a directory)"), std::string::npos)
+			<< e.what();
+	}
+	EXPECT_THROW((void)load_settings("/dev/null", {}, w), config_error);
+	const std::string big = d.write("big.conf", std::string(max_config_bytes + 1, '#'));
+	EXPECT_THROW((void)load_settings(big, {}, w), config_error);
+	const std::string ok = d.write("ok.conf", "[output]\ndeadband = 0.4\n");
+	EXPECT_EQ(load_settings(ok, {}, w).deadband, 0.4);
+	EXPECT_TRUE(w.empty());
+}
+
+TEST(TiltdConfig, TheDefaultPathMayBeAbsent)
+{
+	// Without --config tiltd reads /etc/tiltd/tiltd.conf, which need not exist.
+	if (std::filesystem::exists(default_config_path))
+		GTEST_SKIP() << default_config_path << " exists on this machine";
+	std::vector<std::string> w;
+	EXPECT_EQ(load_settings(default_config_path, {}, w), settings{});
+	EXPECT_TRUE(w.empty());
+}
+
+TEST(TiltdConfig, ABadDummyScenarioIsRefusedWhenGiven)
+{
+	for (const char *bad : {"bogus=1", "axes=5", "axes=2.0", "pitch=nan", "pitch=inf", "pitch=91",
+				"roll=1e999", "temp=-300", "vibration=0.1@nan", "duration=-1",
+				"loss=1e300", "temps=25/nan", "gravity=0:0:1e9"}) {
+		std::vector<std::string> w;
+		try {
+			(void)resolve_settings("", {{"sensor.dummy_scenario", bad}}, w);
+			ADD_FAILURE() << bad << " accepted on the command line";
+		} catch (const config_error &e) {
+			EXPECT_NE(std::string(e.what()).find("dummy scenario"), std::string::npos)
+				<< bad << ": " << e.what();
+		}
+		const settings s = resolve_settings(std::string("[sensor]\ndummy_scenario = ") + bad + "\n",
+						    {}, w);
+		EXPECT_EQ(s.dummy_scenario, "") << bad;
+		EXPECT_TRUE(any_has(w, "line 2", "dummy scenario")) << bad;
+	}
+	std::vector<std::string> w;
+	EXPECT_EQ(resolve_settings("", {{"sensor.dummy_scenario", "pitch=5,roll=-3,axes=2,temp=85"}}, w)
+			  .dummy_scenario,
+		  "pitch=5,roll=-3,axes=2,temp=85");
+	const auto c = parse_dummy_scenario("pitch=5,vibration=0.3@30,duration=2", 1, 0.0);
+	EXPECT_EQ(c.start.pitch.value(), 5.0);
+	ASSERT_TRUE(c.duration.has_value());
+	EXPECT_EQ(*c.duration, std::chrono::seconds(2));
 }
