@@ -9,14 +9,14 @@
 #include <cstring>
 #include <string>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <zlib.h>
 
 #include <nlohmann/json.hpp>
 
+#include "tilt/atomic_file.hpp"
 #include "tilt/error.hpp"
+#include "tilt/read_file.hpp"
+#include "tilt/utf8.hpp"
 
 namespace tilt {
 
@@ -50,11 +50,6 @@ std::string fmt(double v)
 	return buf;
 }
 
-std::string errno_text(int e)
-{
-	return std::strerror(e);
-}
-
 // Extremes of a quadratic of dT over the temperatures where it is used.
 std::array<double, 2> quadratic_range(const quadratic &q, double ref)
 {
@@ -76,9 +71,91 @@ void check_finite(double v, const std::string &field)
 		throw store_error("value out of range: " + field + " is not a finite number");
 }
 
+void check_text(const std::string &v, const char *field)
+{
+	const std::string problem = utf8_problem(v);
+	if (!problem.empty())
+		throw store_error(std::string("field '") + field + "' is not UTF-8 text (" + problem + ")");
+}
+
+// The steps label is what status shows and what the accuracy estimate believes
+// was corrected; it must say what the coefficients hold. A label that claims
+// less hides a calibration that is applied ("uncalibrated" while six-position
+// coefficients act); one that claims more promises an accuracy nobody earned.
+void check_steps_match(const calibration &cal)
+{
+	const unsigned n = cal.accel_axes;
+	std::string offset, gain, cross, temp_offset, temp_gain, linear; // first field with it
+	auto note = [](std::string &first, bool present, const std::string &field) {
+		if (present && first.empty())
+			first = field;
+	};
+	for (unsigned i = 0; i < n; ++i) {
+		const auto &ax = cal.axis[i];
+		const std::string base = std::string("axes.") + axis_names[i] + ".";
+		note(offset, ax.offset.c != 0.0, base + "offset_g.c");
+		note(gain, ax.gain.c != 1.0, base + "gain.c");
+		note(temp_offset, ax.offset.a != 0.0 || ax.offset.b != 0.0, base + "offset_g.a/b");
+		note(temp_gain, ax.gain.a != 0.0 || ax.gain.b != 0.0, base + "gain.a/b");
+		note(linear, ax.k2 != 0.0 || ax.k3 != 0.0, base + "k2/k3");
+		for (unsigned j = 0; j < n; ++j)
+			note(cross, cal.cross_axis[i][j] != (i == j ? 1.0 : 0.0),
+			     "cross_axis[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+	}
+	const auto claims = [&](std::uint32_t bits) { return (cal.steps & bits) != 0; };
+	const auto mismatch = [&](const std::string &why) {
+		return store_error("steps \"" + steps_to_string(cal.steps) +
+				   "\" do not match the coefficients: " + why);
+	};
+	struct rule {
+		const std::string &field; // empty: the coefficient is absent
+		std::uint32_t steps;      // the steps that fit it
+		const char *what;
+		const char *by;
+	};
+	const rule rules[] = {
+		{offset, step_zero | step_flip | step_six_position, "an offset", "zero, flip or six-position"},
+		{gain, step_flip | step_six_position, "a gain", "flip or six-position"},
+		{cross, step_six_position, "a cross-axis term", "six-position"},
+		{temp_offset, step_temp_offset, "an offset tempco", "temp-offset"},
+		{temp_gain, step_temp_gain, "a gain tempco", "temp-gain"},
+		{linear, step_linearity, "a nonlinearity", "linearity"},
+	};
+	for (const auto &r : rules)
+		if (!r.field.empty() && !claims(r.steps))
+			throw mismatch(r.field + " holds " + r.what + ", which only " + r.by + " can fit");
+
+	struct claim {
+		std::uint32_t step;
+		const char *name;
+		const std::string &field;
+		const char *needs;
+	};
+	const claim claimed[] = {
+		{step_zero, "zero", offset, "offset (offset_g.c) on any axis"},
+		{step_flip, "flip", offset, "offset (offset_g.c) on any axis"},
+		{step_flip, "flip", gain, "gain (gain.c) other than 1 on any axis"},
+		{step_six_position, "six-position", offset, "offset (offset_g.c) on any axis"},
+		{step_six_position, "six-position", gain, "gain (gain.c) other than 1 on any axis"},
+		{step_six_position, "six-position", cross, "cross-axis terms (cross_axis)"},
+		{step_temp_offset, "temp-offset", temp_offset, "offset tempcos (offset_g.a/b)"},
+		{step_temp_gain, "temp-gain", temp_gain, "gain tempcos (gain.a/b)"},
+		{step_linearity, "linearity", linear, "nonlinearity terms (k2/k3)"},
+	};
+	for (const auto &c : claimed)
+		if ((cal.steps & c.step) && c.field.empty())
+			throw mismatch(std::string(c.name) + " is claimed but the coefficients hold no " +
+				       c.needs);
+	if (claims(step_temp_gain) && !claims(step_flip | step_six_position))
+		throw mismatch("temp-gain is claimed without the flip or six-position that fits a gain");
+}
+
 // Everything a calibration must satisfy to be used; the message names the field.
 void validate(const calibration &cal)
 {
+	check_text(cal.model, "model");
+	check_text(cal.serial, "serial");
+	check_text(cal.created, "created");
 	auto out_of_range = [](const std::string &what) {
 		return store_error("value out of range: " + what);
 	};
@@ -91,6 +168,7 @@ void validate(const calibration &cal)
 	} catch (const calibration_error &e) {
 		throw out_of_range(std::string("steps: ") + e.what());
 	}
+	check_steps_match(cal);
 	const double ref = cal.reference_temperature.value();
 	check_finite(ref, "reference_temperature_c");
 	if (ref < t_lo || ref > t_hi)
@@ -243,6 +321,13 @@ public:
 	}
 };
 
+std::string byte_hex(char c)
+{
+	char buf[8];
+	std::snprintf(buf, sizeof(buf), "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+	return buf;
+}
+
 std::string position_text(std::string_view text, std::size_t byte)
 {
 	std::size_t line = 1, col = 1;
@@ -262,6 +347,10 @@ calibration parse_checked(std::string_view text, const part_identity &expect)
 {
 	if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
 		throw store_error("file is empty");
+	if (const auto bad = first_invalid_utf8(text))
+		throw store_error("not UTF-8 text at " + position_text(text, *bad) + ": " +
+				  byte_hex(text[*bad]) +
+				  " (a calibration file is JSON, which is UTF-8)");
 
 	json doc;
 	try {
@@ -379,78 +468,6 @@ calibration parse_checked(std::string_view text, const part_identity &expect)
 	return cal;
 }
 
-// Owns a file descriptor.
-class unique_fd {
-public:
-	explicit unique_fd(int fd = -1) : fd_(fd) {}
-	~unique_fd() { reset(); }
-	unique_fd(const unique_fd &) = delete;
-	unique_fd &operator=(const unique_fd &) = delete;
-	[[nodiscard]] int get() const { return fd_; }
-	// Close now and report close's error (a delayed write error shows up here).
-	int close()
-	{
-		const int r = fd_ >= 0 ? ::close(fd_) : 0;
-		fd_ = -1;
-		return r;
-	}
-	void reset()
-	{
-		if (fd_ >= 0)
-			::close(fd_);
-		fd_ = -1;
-	}
-
-private:
-	int fd_;
-};
-
-// A temp file that is removed unless it was renamed into place.
-class temp_file {
-public:
-	explicit temp_file(std::string path) : path_(std::move(path)) {}
-	~temp_file()
-	{
-		if (!path_.empty())
-			::unlink(path_.c_str());
-	}
-	temp_file(const temp_file &) = delete;
-	temp_file &operator=(const temp_file &) = delete;
-	[[nodiscard]] const std::string &path() const { return path_; }
-	void release() { path_.clear(); }
-
-private:
-	std::string path_;
-};
-
-std::string read_file(const std::filesystem::path &path)
-{
-	const unique_fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-	if (fd.get() < 0) {
-		const int e = errno;
-		if (e == ENOENT)
-			throw store_error("calibration file " + path.string() +
-					  " does not exist (the part is not calibrated)");
-		throw store_error("cannot open calibration file " + path.string() + ": " +
-				  errno_text(e));
-	}
-	std::string text;
-	char buf[4096];
-	for (;;) {
-		const ssize_t r = ::read(fd.get(), buf, sizeof(buf));
-		if (r < 0) {
-			if (errno == EINTR)
-				continue;
-			throw store_error("cannot read calibration file " + path.string() + ": " +
-					  errno_text(errno));
-		}
-		if (r == 0)
-			break;
-		text.append(buf, static_cast<std::size_t>(r));
-	}
-	return text;
-}
-
 } // namespace
 
 std::string to_json_text(const calibration &cal)
@@ -511,48 +528,24 @@ calibration from_json_text(std::string_view text, const part_identity &expect,
 void save_calibration(const std::filesystem::path &path, const calibration &cal)
 {
 	const std::string text = to_json_text(cal);
-	const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-	const std::string where = "cannot save calibration to " + path.string();
-
-	std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
-	unique_fd fd(::mkostemp(tmpl.data(), O_CLOEXEC));
-	if (fd.get() < 0)
-		throw store_error(where + ": cannot create a temp file in " + dir.string() + ": " +
-				  errno_text(errno));
-	temp_file tmp(tmpl);
-
-	if (::fchmod(fd.get(), 0644) < 0)
-		throw store_error(where + ": fchmod: " + errno_text(errno));
-	std::size_t done = 0;
-	while (done < text.size()) {
-		const ssize_t w = ::write(fd.get(), text.data() + done, text.size() - done);
-		if (w < 0) {
-			if (errno == EINTR)
-				continue;
-			throw store_error(where + ": write: " + errno_text(errno));
-		}
-		done += static_cast<std::size_t>(w);
+	try {
+		write_file_atomically(path, text, 0644);
+	} catch (const file_error &e) {
+		throw store_error("cannot save calibration to " + path.string() + ": " + e.reason());
 	}
-	// Data on disk before the rename makes it visible: otherwise a power loss can
-	// leave the new name pointing at an empty file.
-	if (::fsync(fd.get()) < 0)
-		throw store_error(where + ": fsync: " + errno_text(errno));
-	if (fd.close() < 0)
-		throw store_error(where + ": close: " + errno_text(errno));
-	if (::rename(tmp.path().c_str(), path.c_str()) < 0)
-		throw store_error(where + ": rename: " + errno_text(errno));
-	tmp.release();
-
-	// The rename itself is durable only once the directory is synced.
-	const unique_fd dfd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-	if (dfd.get() < 0 || ::fsync(dfd.get()) < 0)
-		throw store_error(where + ": the file is in place but syncing " + dir.string() +
-				  " failed: " + errno_text(errno));
 }
 
 calibration load_calibration(const std::filesystem::path &path, const part_identity &expect)
 {
-	const std::string text = read_file(path);
+	std::string text;
+	try {
+		text = read_file(path, max_calibration_bytes);
+	} catch (const file_error &e) {
+		if (e.code() == ENOENT)
+			throw store_error("calibration file " + path.string() +
+					  " does not exist (the part is not calibrated)");
+		throw store_error("cannot read calibration file " + path.string() + ": " + e.reason());
+	}
 	return from_json_text(text, expect, path.string());
 }
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -32,7 +33,7 @@ calibration sample_calibration()
 	c.model = "adxc1501";
 	c.serial = "4711";
 	c.accel_axes = 3;
-	c.steps = step_flip | step_temp_offset | step_linearity;
+	c.steps = step_six_position | step_temp_offset | step_temp_gain | step_linearity;
 	c.reference_temperature = celsius(24.5);
 	c.temperature_points = {celsius(-40.0), celsius(24.5), celsius(105.0)};
 	c.axis[0].offset = {1.25e-6, -3.0e-5, 0.0131};
@@ -146,7 +147,7 @@ TEST(Store, FileLayoutIsTheDocumentedOne)
 	EXPECT_EQ(j.begin().key(), "format");
 	EXPECT_EQ(j["format"], "tilt-calibration");
 	EXPECT_EQ(j["version"], 1);
-	EXPECT_EQ(j["steps"], "flip+temp-offset+linearity");
+	EXPECT_EQ(j["steps"], "temp-offset+temp-gain+six-position+linearity");
 	EXPECT_EQ(j["axes"]["x"]["gain"]["c"], 1.0273);
 	EXPECT_EQ(j["cross_axis"][0][1], 0.0021);
 	EXPECT_EQ(j["residual_rms_mg"], 0.42);
@@ -400,4 +401,174 @@ TEST(Store, ConcurrentReadersNeverSeeAPartialFile)
 	EXPECT_EQ(bad, 0);
 	EXPECT_GE(reads, 200);
 	EXPECT_EQ(d.entries(), std::vector<std::string>{"cal.json"});
+}
+
+// ---------------------------------------------------------------- steps label
+
+// Issue: "steps": "" with six-position coefficients showed "uncalibrated" while
+// the coefficients were applied.
+TEST(StoreSteps, CoefficientsWithoutTheirStepAreRefused)
+{
+	const std::string msg = refusal(edited([](auto &j) { j["steps"] = ""; }));
+	EXPECT_THAT(msg, HasSubstr("steps \"uncalibrated\" do not match the coefficients"));
+	EXPECT_THAT(msg, HasSubstr("axes.x.offset_g.c holds an offset"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["steps"] = "uncalibrated"; })),
+		    HasSubstr("do not match the coefficients"));
+	// Each kind of coefficient needs the step that fits it.
+	EXPECT_THAT(refusal(edited([](auto &j) { j["steps"] = "temp-offset+temp-gain+flip+linearity"; })),
+		    HasSubstr("cross_axis[0][1] holds a cross-axis term, which only six-position can fit"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["steps"] = "temp-offset+temp-gain+six-position"; })),
+		    HasSubstr("axes.x.k2/k3 holds a nonlinearity, which only linearity can fit"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["steps"] = "temp-offset+six-position+linearity"; })),
+		    HasSubstr("axes.x.gain.a/b holds a gain tempco"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["steps"] = "temp-gain+six-position+linearity"; })),
+		    HasSubstr("axes.x.offset_g.a/b holds an offset tempco"));
+}
+
+// Issue: a label claiming more than the coefficients hold gave a too-small Accuracy.
+TEST(StoreSteps, StepsWithoutTheirCoefficientsAreRefused)
+{
+	auto zero_k = [](auto &j) {
+		for (const char *a : {"x", "y", "z"})
+			j["axes"][a]["k2"] = j["axes"][a]["k3"] = 0.0;
+	};
+	EXPECT_THAT(refusal(edited(zero_k)),
+		    HasSubstr("linearity is claimed but the coefficients hold no nonlinearity terms"));
+	auto identity_cross = [](auto &j) {
+		j["cross_axis"] = {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+	};
+	EXPECT_THAT(refusal(edited(identity_cross)),
+		    HasSubstr("six-position is claimed but the coefficients hold no cross-axis terms"));
+	// The same file labelled by what it holds is fine.
+	EXPECT_EQ(refusal(edited([&](auto &j) {
+			  identity_cross(j);
+			  zero_k(j);
+			  j["steps"] = "flip+temp-offset+temp-gain";
+		  })),
+		  "accepted");
+	auto flat_gain = [](auto &j) {
+		for (const char *a : {"x", "y", "z"})
+			j["axes"][a]["gain"] = {{"a", 0.0}, {"b", 0.0}, {"c", 1.0}};
+	};
+	EXPECT_THAT(refusal(edited([&](auto &j) {
+			    flat_gain(j);
+			    j["steps"] = "temp-offset+six-position+linearity";
+		    })),
+		    HasSubstr("six-position is claimed but the coefficients hold no gain (gain.c) other than 1"));
+	EXPECT_THAT(refusal(edited([&](auto &j) {
+			    identity_cross(j);
+			    flat_gain(j);
+			    zero_k(j);
+			    j["steps"] = "zero+temp-offset+temp-gain";
+		    })),
+		    HasSubstr("temp-gain is claimed"));
+}
+
+TEST(StoreSteps, NothingInconsistentIsWritten)
+{
+	calibration c = sample_calibration();
+	c.steps = 0;
+	try {
+		(void)to_json_text(c);
+		FAIL() << "an unlabelled calibration was stored";
+	} catch (const store_error &e) {
+		EXPECT_THAT(e.what(), HasSubstr("refusing to store the calibration: steps \"uncalibrated\""));
+	}
+	calibration zero;
+	zero.model = "adxc1500";
+	zero.accel_axes = 2;
+	zero.steps = step_zero;
+	EXPECT_THROW((void)to_json_text(zero), store_error); // claims an offset it lacks
+	zero.axis[1].offset.c = 0.01;
+	EXPECT_EQ(from_json_text(to_json_text(zero)), zero);
+	// Axes the part does not have are not looked at.
+	calibration two = zero;
+	two.axis[2].offset.c = 0.5;
+	EXPECT_EQ(from_json_text(to_json_text(two)).axis[2].offset.c, 0.5);
+}
+
+// ---------------------------------------------------------------- outside input
+
+TEST(StoreInput, NonUtf8IsAClearError)
+{
+	std::string text = to_json_text(sample_calibration());
+	text.replace(text.find("4711"), 4, "47\xff" "1");
+	const std::string msg = refusal(text);
+	EXPECT_THAT(msg, HasSubstr("cal.json: not UTF-8 text at line"));
+	EXPECT_THAT(msg, HasSubstr(": 0xff (a calibration file is JSON, which is UTF-8)"));
+	EXPECT_THAT(msg, ::testing::Not(HasSubstr("json.exception")));
+
+	calibration c = sample_calibration();
+	c.serial = "47\xc3";
+	try {
+		(void)to_json_text(c);
+		FAIL() << "a non-UTF-8 serial was stored";
+	} catch (const store_error &e) {
+		EXPECT_THAT(e.what(), HasSubstr("field 'serial' is not UTF-8 text (byte 2 is 0xc3)"));
+		EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("json.exception")));
+	}
+	c = sample_calibration();
+	c.model = "adxc\xff";
+	EXPECT_THROW((void)to_json_text(c), store_error);
+}
+
+namespace {
+
+std::string load_refusal(const fs::path &p)
+{
+	try {
+		(void)load_calibration(p, "adxc1501", "4711");
+	} catch (const store_error &e) {
+		return e.what();
+	}
+	return "accepted";
+}
+
+} // namespace
+
+// Issue: tiltd's startup blocked forever on a calibration that was a FIFO.
+TEST(StoreInput, FifoIsRefusedWithoutBlocking)
+{
+	temp_dir d;
+	ASSERT_EQ(::mkfifo((d.path() / "cal.json").c_str(), 0600), 0);
+	::alarm(30); // blocking would kill the test rather than hang it
+	const std::string msg = load_refusal(d.path() / "cal.json");
+	::alarm(0);
+	EXPECT_THAT(msg, HasSubstr("cannot read calibration file " + (d.path() / "cal.json").string() +
+				   ": it is a FIFO, not a regular file"));
+}
+
+// Issue: /dev/zero as the calibration ended in std::bad_alloc.
+TEST(StoreInput, DevicesAndHugeFilesAreRefused)
+{
+	temp_dir d;
+	fs::create_symlink("/dev/zero", d.path() / "zero.json");
+	EXPECT_THAT(load_refusal(d.path() / "zero.json"), HasSubstr("it is a character device"));
+	std::string big = to_json_text(sample_calibration());
+	big.insert(big.size() - 2, std::string(max_calibration_bytes, ' '));
+	spit(d.path() / "big.json", big);
+	EXPECT_THAT(load_refusal(d.path() / "big.json"), HasSubstr("larger than the 1 MiB limit"));
+	fs::create_directory(d.path() / "dir.json");
+	EXPECT_THAT(load_refusal(d.path() / "dir.json"), HasSubstr("dir.json: it is a directory"));
+}
+
+// Issue: calibrate -o / export renamed over anything, devices included.
+TEST(StoreInput, SaveRefusesAFifoOrADeviceLink)
+{
+	temp_dir d;
+	ASSERT_EQ(::mkfifo((d.path() / "fifo").c_str(), 0600), 0);
+	fs::create_symlink("/dev/null", d.path() / "null");
+	for (const char *name : {"fifo", "null"}) {
+		try {
+			save_calibration(d.path() / name, sample_calibration());
+			FAIL() << "saved over " << name;
+		} catch (const store_error &e) {
+			EXPECT_THAT(e.what(), HasSubstr("cannot save calibration to " +
+							(d.path() / name).string() + ": it is a "));
+			EXPECT_THAT(e.what(), HasSubstr("not a regular file"));
+		}
+	}
+	EXPECT_TRUE(fs::is_fifo(fs::symlink_status(d.path() / "fifo")));
+	EXPECT_TRUE(fs::is_symlink(d.path() / "null"));
+	EXPECT_EQ(d.entries().size(), 2u);
 }

@@ -23,6 +23,7 @@
 // Numbers are written with round-trip precision, so load(save(c)) == c exactly.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -34,6 +35,8 @@ namespace tilt {
 
 inline constexpr std::string_view calibration_format_tag = "tilt-calibration";
 inline constexpr int calibration_format_version = 1;
+// A calibration is about 2 KiB; a larger file is refused unread (1 MiB).
+inline constexpr std::size_t max_calibration_bytes = std::size_t{1} << 20;
 
 // Which part a calibration must belong to. nullopt skips the check (inspection
 // tools only; the daemon always states both). A calibration with an empty serial is
@@ -47,16 +50,23 @@ struct part_identity {
 // (non-finite numbers, values out of range).
 [[nodiscard]] std::string to_json_text(const calibration &cal);
 
-// Parse and check everything: format, version, checksum, part, completeness,
-// ranges. `source` names the text in messages (a path, "<stdin>").
+// Parse and check everything: UTF-8, format, version, checksum, part,
+// completeness, ranges, and that "steps" names exactly what the coefficients hold
+// (an offset needs zero, flip or six-position; a gain flip or six-position;
+// cross-axis terms six-position; tempcos temp-offset/temp-gain; k2/k3 linearity;
+// and each step claimed needs its coefficients). `source` names the text in
+// messages (a path, "<stdin>").
 [[nodiscard]] calibration from_json_text(std::string_view text, const part_identity &expect = {},
 					 std::string_view source = "calibration");
 
-// Write atomically and durably: a temp file in the same directory, fsync, rename
-// over `path`, fsync the directory. On failure the previous file is intact, the
-// temp file is gone and store_error says what failed.
+// Write atomically and durably (tilt/atomic_file.hpp): a temp file of a unique
+// name in the same directory, fsync, rename over `path`, fsync the directory. On
+// failure the previous file is intact, the temp file is gone and store_error says
+// what failed. A `path` that is a directory, FIFO or device is refused.
 void save_calibration(const std::filesystem::path &path, const calibration &cal);
 
+// Reads only a regular file of at most max_calibration_bytes: a FIFO, a device
+// or a directory is refused with store_error, without blocking on it.
 [[nodiscard]] calibration load_calibration(const std::filesystem::path &path,
 					   const part_identity &expect);
 [[nodiscard]] calibration load_calibration(const std::filesystem::path &path,
