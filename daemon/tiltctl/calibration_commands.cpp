@@ -19,7 +19,10 @@
 #include "online_support.hpp"
 #include "progress.hpp"
 #include "prompt.hpp"
+#include "tilt/atomic_file.hpp"
 #include "tilt/error.hpp"
+#include "tilt/read_file.hpp"
+#include "tilt/store.hpp"
 
 namespace tiltctl {
 namespace {
@@ -377,34 +380,6 @@ void cmd_temperature(context &ctx, const cal_options &o, const std::string &posi
 	maybe_commit(bus, o);
 }
 
-void write_file_atomically(const std::string &path, const std::string &text)
-{
-	const std::string tmp = path + ".tmp";
-	{
-		std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-		f << text;
-		if (!text.empty() && text.back() != '\n')
-			f << '\n';
-		f.close();
-		if (!f)
-			throw tilt::error("cannot write " + tmp);
-	}
-	std::error_code ec;
-	std::filesystem::rename(tmp, path, ec);
-	if (ec)
-		throw tilt::error("cannot rename " + tmp + " to " + path + ": " + ec.message());
-}
-
-std::string read_file(const std::string &path)
-{
-	std::ifstream f(path, std::ios::binary);
-	if (!f)
-		throw usage_error("cannot read " + path);
-	std::stringstream ss;
-	ss << f.rdbuf();
-	return ss.str();
-}
-
 template <class Fn>
 void on_run(CLI::App *cmd, context &ctx, Fn fn)
 {
@@ -557,12 +532,18 @@ void add_calibration_commands(CLI::App &app, context &ctx)
 		c->add_option("FILE", *file, "Output file; - or none: stdout");
 		add_bus_options(*c, o->bus);
 		on_run(c, ctx, [o, file] {
+			const bool to_stdout = file->empty() || *file == "-";
+			// A FIFO or device as FILE is refused before tiltd is asked.
+			if (!to_stdout)
+				tilt::check_replaceable(*file);
 			bus_client bus(o->bus);
-			const auto text = call_string(bus, "Export");
-			if (file->empty() || *file == "-") {
+			auto text = call_string(bus, "Export");
+			if (to_stdout) {
 				std::printf("%s\n", text.c_str());
 			} else {
-				write_file_atomically(*file, text);
+				if (text.empty() || text.back() != '\n')
+					text += '\n';
+				tilt::write_file_atomically(*file, text);
 				std::fprintf(stderr, "exported to %s\n", file->c_str());
 			}
 		});
@@ -576,7 +557,7 @@ void add_calibration_commands(CLI::App &app, context &ctx)
 		add_common(*c, *o, false);
 		c->add_flag("--no-commit", o->no_commit, "Leave the import pending");
 		on_run(c, ctx, [o, file] {
-			const auto text = read_file(*file);
+			const auto text = tilt::read_file(*file, tilt::max_calibration_bytes);
 			bus_client bus(o->bus);
 			bus.call(calibration_interface, "Import", [&](sd_bus_message *m) {
 				check(sd_bus_message_append(m, "s", text.c_str()), "Failed to append");

@@ -11,6 +11,7 @@
 #include "offline_capture.hpp"
 #include "offline_commands.hpp"
 #include "offline_support.hpp"
+#include "tilt/atomic_file.hpp"
 #include "tilt/calibrate.hpp"
 #include "tilt/error.hpp"
 #include "tilt/store.hpp"
@@ -90,6 +91,8 @@ void run_calibrate(const calibrate_options &o, context &ctx)
 {
 	if (o.output.empty())
 		throw usage_error("calibrate needs -o FILE: where to write the calibration");
+	// A directory, FIFO or device as FILE is refused before any work.
+	tilt::check_replaceable(o.output);
 	if (!o.positions.empty() && o.positions.size() != o.files.size())
 		throw usage_error("--position was given " + std::to_string(o.positions.size()) +
 				  " times for " + std::to_string(o.files.size()) +

@@ -2,16 +2,19 @@
 // tiltctl replay: a capture through tilt::pipeline (the code tiltd runs), with or
 // without a calibration, to CSV readings; --summary prints the last reading and,
 // when the capture's metadata knows the true angles, its error.
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "offline_commands.hpp"
 #include "offline_support.hpp"
+#include "tilt/atomic_file.hpp"
+#include "tilt/errno_text.hpp"
 #include "tilt/error.hpp"
 #include "tilt/message_text.hpp"
 #include "tilt/mount.hpp"
@@ -34,47 +37,46 @@ struct replay_options {
 	bool summary = false;
 };
 
-// Owns the output stream; stdout is borrowed, a file is closed with its error
-// checked, because a full disk must not pass as success.
+// Where the rows go: stdout as they come, or a file that is replaced only once
+// the replay has succeeded (a failing replay leaves FILE as it was). Either way
+// a write error (a full disk) is an error, not a success.
 class row_output {
 public:
 	explicit row_output(const std::string &path)
-		: path_(path), file_(path.empty() || path == "-" ? stdout : std::fopen(path.c_str(), "w"))
 	{
-		if (!file_)
-			throw tilt::error("cannot create " + path + ": " + std::strerror(errno));
+		if (path.empty() || path == "-")
+			return;
+		file_ = std::make_unique<tilt::atomic_file>(path);
 	}
-	~row_output()
-	{
-		if (file_ && file_ != stdout)
-			std::fclose(file_);
-	}
-	row_output(const row_output &) = delete;
-	row_output &operator=(const row_output &) = delete;
 
-	[[nodiscard]] std::FILE *get() const { return file_; }
+	void put(std::string_view text)
+	{
+		if (file_)
+			file_->write(text);
+		else if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size())
+			throw tilt::error("writing stdout failed: " + tilt::errno_text(errno));
+	}
 
 	void close()
 	{
-		const bool failed = std::fflush(file_) != 0 || std::ferror(file_) ||
-				    (file_ != stdout && std::fclose(file_) != 0);
-		if (file_ != stdout)
-			file_ = nullptr;
-		if (failed)
-			throw tilt::error("writing " + (path_.empty() ? std::string("stdout") : path_) +
-					  " failed: " + std::strerror(errno));
+		if (file_)
+			file_->commit();
+		else if (std::fflush(stdout) != 0 || std::ferror(stdout))
+			throw tilt::error("writing stdout failed: " + tilt::errno_text(errno));
 	}
 
 private:
-	std::string path_;
-	std::FILE *file_;
+	std::unique_ptr<tilt::atomic_file> file_;
 };
 
-void write_row(std::FILE *out, const tilt::reading &r)
+void write_row(row_output &out, const tilt::reading &r)
 {
-	std::fprintf(out, "%.9f,%.5f,%.5f,%.4f,%.3f,%d\n",
-		     static_cast<double>(r.time.count()) * 1e-9, r.pitch.value(), r.roll.value(),
-		     r.accuracy.value(), r.temperature.value(), r.stationary ? 1 : 0);
+	char buf[160];
+	const int n = std::snprintf(buf, sizeof(buf), "%.9f,%.5f,%.5f,%.4f,%.3f,%d\n",
+				    static_cast<double>(r.time.count()) * 1e-9, r.pitch.value(),
+				    r.roll.value(), r.accuracy.value(), r.temperature.value(),
+				    r.stationary ? 1 : 0);
+	out.put(std::string_view(buf, n > 0 ? std::min(static_cast<std::size_t>(n), sizeof(buf) - 1) : 0));
 }
 
 std::optional<double> metadata_number(const tilt::capture_metadata &meta, const char *key)
@@ -183,12 +185,12 @@ void run_replay(const replay_options &o, context &ctx)
 	std::unique_ptr<row_output> out;
 	if (rows) {
 		out = std::make_unique<row_output>(o.output);
-		std::fputs("time_s,pitch_deg,roll_deg,accuracy_deg,temp_c,stationary\n", out->get());
+		out->put("time_s,pitch_deg,roll_deg,accuracy_deg,temp_c,stationary\n");
 	}
 	std::size_t ready = 0;
 	const tilt::sample_sink sink = [&](const tilt::sample &s) {
 		if (p.push(s) && out && ready++ % every == 0)
-			write_row(out->get(), p.current_reading());
+			write_row(*out, p.current_reading());
 	};
 	while (src.read(sink, 4096) == tilt::read_status::ok) {
 	}
