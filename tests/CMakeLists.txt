@@ -16,6 +16,9 @@ foreach(src ${UNIT_TESTS})
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
 endforeach()
 
+# The iio backend against a fake libiio (its own binary: it links the fake).
+add_subdirectory(fake_iio)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
