@@ -140,6 +140,29 @@ stop_tiltd() {
 	done
 }
 
+# SIGHUP re-reads the configuration and the calibration; the loop goes on.
+reload_tiltd() {
+	local log=$work/tiltd.$tiltd_runs.log i
+	kill -HUP "$TILTD_PID" || return 1
+	for i in $(seq 50); do
+		grep -q "Reloaded $work/tiltd.conf and the calibration" "$log" && break
+		sleep 0.1
+	done
+	grep -q "Reloaded $work/tiltd.conf and the calibration" "$log" || { cat "$log"; return 1; }
+	"$TILTCTL" get SensorState --bus-address="$ADDR" | grep -qx running
+}
+
+# SIGTERM ends the event loop (sd-event's signal exit), not the default action.
+# Run in the script's own shell (tiltd is its child): sets TILTD_RC.
+term_tiltd() {
+	TILTD_RC=none
+	[ -n "$TILTD_PID" ] || return 0
+	kill -TERM "$TILTD_PID"
+	wait "$TILTD_PID"
+	TILTD_RC=$?
+	TILTD_PID=
+}
+
 # Property values: through busctl, gdbus (GVariant text) and tiltctl.
 prop_busctl() {
 	busctl --address="$ADDR" get-property org.tiltd.Tilt1 /org/tiltd/Tilt1 org.tiltd.Tilt1 "$1" |

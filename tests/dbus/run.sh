@@ -250,6 +250,12 @@ check "Accuracy at -40 °C improved ($acc0° → $acc1°)" less_than "$acc1" "$a
 check "level at -40 °C: Pitch and Roll ≈ 0 within Accuracy" \
 	bash -c "python3 -c 'import sys; p,r,a=map(float,sys.argv[1:]); assert abs(p)<=a and abs(r)<=a, (p,r,a)' $(prop_value Pitch) $(prop_value Roll) $acc1"
 
+echo "== signals: SIGHUP reloads, SIGTERM stops cleanly"
+check "SIGHUP: tiltd reloads (logged) and still serves" reload_tiltd
+term_tiltd
+check "SIGTERM: tiltd exits 0 (the loop ended, not the default action)" test "$TILTD_RC" = 0
+check "…and its last line says Stopping" test "$(tail -n 1 "$work/tiltd.$tiltd_runs.log")" = "tiltd: Stopping"
+
 echo "== tiltd not running"
 stop_tiltd
 check_rc "tiltctl status without tiltd: exit 3 (unavailable)" 3 "$TILTCTL" status --bus-address="$ADDR"
