@@ -170,7 +170,14 @@ TEST(DummyBackend, SamplesCarryTheDrawnPartErrors)
 				     .value();
 	EXPECT_NEAR(mean, truth, 0.15e-3);
 	EXPECT_NEAR(rms, 4e-3, 0.1e-3);
-	EXPECT_GT(std::abs(mean - std::sin(15.0 * std::numbers::pi / 180.0)), 0.0);
+	// The drawn errors are there: the mean is off the ideal part's reading by
+	// far more than its own noise (4 mg / sqrt(N)), and by no more than the
+	// specified limits allow at 25 °C, just after calibration: offset 15 mg plus
+	// 3 % of the 0.26 g on the axis, plus the 2 mg of nonlinearity and margin.
+	const double ideal = std::sin(15.0 * std::numbers::pi / 180.0);
+	const double noise_of_mean = 4e-3 / std::sqrt(static_cast<double>(s.size()));
+	EXPECT_GT(std::abs(mean - ideal), 20.0 * noise_of_mean);
+	EXPECT_LT(std::abs(mean - ideal), 15e-3 + 0.03 * ideal + 2e-3);
 }
 
 TEST(DummyBackend, DeviceLossAndReconnect)
