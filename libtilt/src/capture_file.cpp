@@ -98,13 +98,24 @@ void strip_cr(std::string &line)
 
 // ---------------------------------------------------------------- writer
 
+namespace {
+
+std::unique_ptr<atomic_file> create_capture(const std::filesystem::path &path)
+{
+	try {
+		return std::make_unique<atomic_file>(path);
+	} catch (const file_error &e) {
+		throw csv_error(path.string() + ": cannot create capture file: " + e.reason());
+	}
+}
+
+} // namespace
+
 capture_writer::capture_writer(const std::filesystem::path &path, const capture_metadata &meta,
 			       unsigned accel_axes, bool has_gyro, bool has_temperature)
-	: file_(path, std::ios::out | std::ios::trunc), out_(&file_), name_(path.string()),
+	: file_(create_capture(path)), out_(&file_->stream()), name_(path.string()),
 	  accel_axes_(accel_axes), has_gyro_(has_gyro), has_temperature_(has_temperature)
 {
-	if (!file_)
-		throw csv_error(name_ + ": cannot create capture file: " + std::strerror(errno));
 	start(meta);
 }
 
@@ -164,8 +175,14 @@ void capture_writer::write(const sample &s)
 void capture_writer::close()
 {
 	out_->flush();
-	if (file_.is_open())
-		file_.close();
+	if (file_) {
+		try {
+			file_->commit();
+		} catch (const file_error &e) {
+			throw csv_error(name_ + ": writing the capture failed: " + e.reason());
+		}
+		return;
+	}
 	if (!*out_)
 		throw csv_error(name_ + ": writing the capture failed: " + std::strerror(errno));
 }

@@ -22,10 +22,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "tilt/atomic_file.hpp"
 #include "tilt/sample.hpp"
 
 namespace tilt {
@@ -52,13 +54,15 @@ public:
 		       bool has_gyro = true, bool has_temperature = true);
 
 	void write(const sample &s);
-	// Flush and report a write error (disk full ...) as csv_error.
+	// Flush and report a write error (disk full ...) as csv_error. A file
+	// appears (or replaces the old one) only here: a writer destroyed without
+	// close() leaves nothing behind.
 	void close();
 
 private:
 	void start(const capture_metadata &meta);
 
-	std::ofstream file_;
+	std::unique_ptr<atomic_file> file_; // a path: written atomically, in place at close()
 	std::ostream *out_;
 	std::string name_;
 	unsigned accel_axes_;
