@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "tilt/atomic_file.hpp"
+#include "temp_dir.hpp"
 #include "tilt/error.hpp"
 
 using namespace tilt;
@@ -26,37 +27,6 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 namespace {
-
-class temp_dir {
-public:
-	temp_dir()
-	{
-		std::string tmpl = (fs::temp_directory_path() / "tilt-atomic-XXXXXX").string();
-		if (!::mkdtemp(tmpl.data()))
-			throw std::runtime_error("mkdtemp");
-		path_ = tmpl;
-	}
-	~temp_dir()
-	{
-		std::error_code ec;
-		fs::remove_all(path_, ec);
-	}
-	temp_dir(const temp_dir &) = delete;
-	temp_dir &operator=(const temp_dir &) = delete;
-	[[nodiscard]] const fs::path &path() const { return path_; }
-	[[nodiscard]] fs::path operator/(const char *name) const { return path_ / name; }
-	[[nodiscard]] std::vector<std::string> entries() const
-	{
-		std::vector<std::string> out;
-		for (const auto &e : fs::directory_iterator(path_))
-			out.push_back(e.path().filename().string());
-		std::sort(out.begin(), out.end());
-		return out;
-	}
-
-private:
-	fs::path path_;
-};
 
 std::string slurp(const fs::path &p)
 {

@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "temp_dir.hpp"
 #include "tilt/error.hpp"
 #include "tilt/read_file.hpp"
 
@@ -20,28 +21,6 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 namespace {
-
-class temp_dir {
-public:
-	temp_dir()
-	{
-		std::string tmpl = (fs::temp_directory_path() / "tilt-read-XXXXXX").string();
-		if (!::mkdtemp(tmpl.data()))
-			throw std::runtime_error("mkdtemp");
-		path_ = tmpl;
-	}
-	~temp_dir()
-	{
-		std::error_code ec;
-		fs::remove_all(path_, ec);
-	}
-	temp_dir(const temp_dir &) = delete;
-	temp_dir &operator=(const temp_dir &) = delete;
-	[[nodiscard]] fs::path operator/(const char *name) const { return path_ / name; }
-
-private:
-	fs::path path_;
-};
 
 struct refused {
 	std::string what;

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "temp_dir.hpp"
 #include "tilt/error.hpp"
 #include "tilt/store.hpp"
 
@@ -49,34 +50,6 @@ calibration sample_calibration()
 	c.created = "2024-05-01T12:00:00Z";
 	return c;
 }
-
-class temp_dir {
-public:
-	temp_dir()
-	{
-		std::string tmpl = (fs::temp_directory_path() / "tilt-store-XXXXXX").string();
-		if (!::mkdtemp(tmpl.data()))
-			throw std::runtime_error("mkdtemp");
-		path_ = tmpl;
-	}
-	~temp_dir()
-	{
-		std::error_code ec;
-		fs::permissions(path_, fs::perms::owner_all, ec);
-		fs::remove_all(path_, ec);
-	}
-	[[nodiscard]] const fs::path &path() const { return path_; }
-	[[nodiscard]] std::vector<std::string> entries() const
-	{
-		std::vector<std::string> out;
-		for (const auto &e : fs::directory_iterator(path_))
-			out.push_back(e.path().filename().string());
-		return out;
-	}
-
-private:
-	fs::path path_;
-};
 
 std::string slurp(const fs::path &p)
 {
