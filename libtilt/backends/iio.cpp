@@ -84,7 +84,6 @@ void iio_backend::impl::configure()
 	const double rate = apply_sample_rate(dev, names, opts.sample_rate_hz);
 	info = describe_sensor(dev, names, opts.uri, lane, rate);
 	info.mount = mount;
-	info.mount = mount;
 	batch = batch_size(opts.batch, rate);
 }
 
