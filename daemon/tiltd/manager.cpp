@@ -353,7 +353,14 @@ void manager::publish_reading()
 	// the publish rate: per sample the pipeline only sums.
 	const tilt::reading r = pipeline_->current_reading();
 	live_[property::averaging] = static_cast<std::uint32_t>(r.averaged);
-	if (r.averaged > 0) {
+	if (!r.valid) {
+		// No mean, or one that gave no finite angle: nothing is shown as a
+		// measurement (the readings are "not available", NaN).
+		const property_values none;
+		for (const auto &p : tilt1::properties)
+			if (p.rule != tilt1::publish_rule::state && p.id != property::averaging)
+				live_[p.id] = none[p.id];
+	} else {
 		live_[property::pitch] = r.pitch.value();
 		live_[property::roll] = r.roll.value();
 		live_[property::accuracy] = r.accuracy.value();
