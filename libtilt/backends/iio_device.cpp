@@ -282,7 +282,9 @@ sensor_info describe_sensor(const iio_device *dev, const device_names &names, co
 {
 	sensor_info info;
 	info.model = names.shown();
-	info.serial = read_device_attr(dev, "serial_number");
+	// The IIO ABI's device attribute (Documentation/ABI/testing/sysfs-bus-iio,
+	// "serialnumber"), which the driver reads from SERIAL_NUM at probe.
+	info.serial = read_device_attr(dev, "serialnumber");
 	info.description = uri + " " + names.id + (names.label.empty() ? "" : " (" + names.label + ")");
 	info.accel_axes = l.accel_axes;
 	info.has_gyro = l.anglvel.present();

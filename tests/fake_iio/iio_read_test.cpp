@@ -64,7 +64,7 @@ fake_iio::context_spec adxc1501(bool pollable = true)
 	dev.channels[0].attrs["mount_matrix"] = "0, 1, 0; -1, 0, 0; 0, 0, 1";
 	dev.attrs = {{"sampling_frequency", "1000"},
 		     {"sampling_frequency_available", "250 500 1000 2000"},
-		     {"serial_number", "4711"}};
+		     {"serialnumber", "4711"}};
 	fake_iio::device_spec trig;
 	trig.id = "trigger0";
 	trig.name = "adxc1501-dev0";
