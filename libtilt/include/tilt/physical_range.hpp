@@ -6,6 +6,8 @@
 // it, like the driver counts frames with a bad CRC, and it never reaches a sum.
 #pragma once
 
+#include <cmath>
+
 #include "tilt/sample.hpp"
 #include "tilt/units.hpp"
 
@@ -16,11 +18,22 @@ struct physical_range {
 	// negative register value reads a hair beyond -2 g.
 	g_force accel{2.002};
 	deg_per_s yaw_rate{410.0};
-	celsius temperature_min{-106.1};
-	celsius temperature_max{156.1};
+	// −106.1…156.1 °C, as a centre and a half-width (one test per sample)
+	celsius temperature_centre{25.0};
+	celsius temperature_half_width{131.1};
 };
 
 // Every present axis, the rate and the temperature finite and within the range.
-[[nodiscard]] bool in_physical_range(const sample &s, const physical_range &range = {});
+// Inline: it runs for every sample (make bench counts it). Written as "within",
+// so a NaN (every comparison false) is out of range.
+[[nodiscard]] inline bool in_physical_range(const sample &s, const physical_range &range = {})
+{
+	const double a = range.accel.value();
+	return std::fabs(s.accel[0].value()) <= a && std::fabs(s.accel[1].value()) <= a &&
+	       (s.accel_axes < 3 || std::fabs(s.accel[2].value()) <= a) &&
+	       std::fabs(s.yaw_rate.value()) <= range.yaw_rate.value() &&
+	       std::fabs(s.temperature.value() - range.temperature_centre.value()) <=
+		       range.temperature_half_width.value();
+}
 
 } // namespace tilt
