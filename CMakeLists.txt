@@ -27,7 +27,7 @@ find_package(ZLIB REQUIRED)
 pkg_check_modules(LIBIIO REQUIRED IMPORTED_TARGET libiio>=0.24)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd>=252)
 pkg_check_modules(LIBGPIODCXX REQUIRED IMPORTED_TARGET libgpiodcxx>=1.6)
-pkg_check_modules(INIREADER REQUIRED IMPORTED_TARGET INIReader)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
 enable_testing()
 

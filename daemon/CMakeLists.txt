@@ -14,7 +14,7 @@ if(TILTD_SOURCES)
   target_include_directories(tiltd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tiltd
                              ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_link_libraries(tiltd_core PUBLIC tilt CLI11::CLI11 PkgConfig::LIBSYSTEMD
-                        PkgConfig::LIBGPIODCXX PkgConfig::INIREADER)
+                        PkgConfig::LIBGPIODCXX PkgConfig::INIH)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)
     add_executable(tiltd ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)
     target_link_libraries(tiltd PRIVATE tiltd_core)

@@ -1,14 +1,22 @@
 // SPDX-License-Identifier: MIT
 #include "config.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <new>
 #include <optional>
 #include <sstream>
+#include <string_view>
+
+#include <ini.h>
+#include <sys/stat.h>
 
 #include "dummy_scenario.hpp"
 #include "tilt/error.hpp"
@@ -254,14 +262,6 @@ struct ini_entry {
 	std::string value;
 };
 
-std::string trim(std::string_view s)
-{
-	const auto b = s.find_first_not_of(" \t");
-	if (b == std::string_view::npos)
-		return {};
-	return std::string(s.substr(b, s.find_last_not_of(" \t") - b + 1));
-}
-
 std::string at_line(std::size_t n)
 {
 	return "config: line " + std::to_string(n) + ": ";
@@ -283,85 +283,186 @@ bool known_section(std::string_view section)
 	return false;
 }
 
-// The INI dialect of tiltd.conf: [section], key = value (or key: value), full-line
-// comments with # or ;, an inline comment after whitespace and ;. Every problem is
-// a warning naming the line, and only that line is lost: an unknown section or
-// key (a typo), a repeated key (the later one wins, as in systemd's files), a NUL
-// byte, a line that is none of the forms.
+std::string_view trim(std::string_view s)
+{
+	const auto b = s.find_first_not_of(" \t\r");
+	if (b == std::string_view::npos)
+		return {};
+	return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+// A line longer than this is refused unread (a whole file is at most
+// max_config_bytes); inih's line buffer may grow to twice that.
+constexpr std::size_t max_line_bytes = max_config_bytes;
+
+// The INI dialect of tiltd.conf is inih's, set here because Debian's libinih
+// makes its build options run-time variables: [section], key = value (or
+// key: value), full-line comments with # or ;, an inline comment after
+// whitespace and ;, a UTF-8 byte order mark; no continuation lines (an indented
+// key is a key); a line that is neither form is handed to us (value NULL) so it
+// can be named; lines of any length up to max_line_bytes (a heap buffer that
+// grows). The handler gets no line number in Debian's build
+// (INI_HANDLER_LINENO 0): our reader counts the lines it hands over.
+void set_inih_dialect()
+{
+	ini_allow_multiline = false;
+	ini_allow_bom = true;
+	ini_allow_inline_comments = true;
+	ini_allow_no_value = true;
+	ini_stop_on_first_error = false;
+	ini_use_stack = false;
+	ini_allow_realloc = true;
+	ini_max_line = static_cast<int>(2 * max_line_bytes + 3);
+}
+
+// State shared by the reader and the handler of one parse. Neither lets an
+// exception into inih (C): the first one is kept and rethrown after the parse.
+struct ini_parse_state {
+	std::string_view text;
+	std::vector<std::string> &warnings;
+	std::size_t pos = 0;
+	std::size_t line = 0;     // of the text inih is reading
+	bool mid_line = false;    // inih asked for the rest of a long line
+	std::vector<std::size_t> line_starts;
+	std::map<std::string, ini_entry> found; // "section.key"
+	std::string section;      // as inih last gave it
+	bool section_known = false;
+	std::exception_ptr failure;
+
+	ini_parse_state(std::string_view t, std::vector<std::string> &w) : text(t), warnings(w) {}
+
+	[[nodiscard]] std::string_view text_of_line(std::size_t n) const
+	{
+		const std::size_t b = line_starts.at(n - 1);
+		const std::size_t e = text.find('\n', b);
+		return text.substr(b, e == std::string_view::npos ? std::string_view::npos : e - b);
+	}
+
+	// Where the header of `raw` (inih's section name, untrimmed) is: the last
+	// line up to this one that begins with it.
+	[[nodiscard]] std::size_t header_line(const std::string &raw) const
+	{
+		const std::string header = "[" + raw;
+		for (std::size_t n = line; n >= 1; --n) {
+			const std::string_view l = text_of_line(n);
+			const auto b = l.find_first_not_of(" \t");
+			if (b != std::string_view::npos && l.substr(b).starts_with(header))
+				return n;
+		}
+		return line;
+	}
+};
+
+// fgets-style: hands inih one line (or, when its buffer is short, the next part
+// of one). The pre-scan inih cannot do itself happens here, on each line as it
+// starts: a NUL byte would end the line for inih unseen, and a line over
+// max_line_bytes would be split by it; either is warned about, naming the line,
+// and passed on as an empty line so only that line is lost.
+char *read_ini_line(char *buf, int size, void *stream) noexcept
+{
+	auto &st = *static_cast<ini_parse_state *>(stream);
+	if (st.failure || size < 2 || st.pos >= st.text.size())
+		return nullptr;
+	try {
+		const auto eol = st.text.find('\n', st.pos);
+		const std::size_t end = eol == std::string_view::npos ? st.text.size() : eol + 1;
+		if (!st.mid_line) {
+			++st.line;
+			st.line_starts.push_back(st.pos);
+			const std::string_view l = st.text.substr(st.pos, end - st.pos);
+			const char *why = nullptr;
+			if (l.find('\0') != std::string_view::npos)
+				why = "holds a NUL byte";
+			else if (l.size() > max_line_bytes)
+				why = "is longer than the file may be";
+			if (why) {
+				st.warnings.push_back(at_line(st.line) + why + ", ignoring the line");
+				st.pos = end;
+				buf[0] = '\n';
+				buf[1] = '\0';
+				return buf;
+			}
+		}
+		const std::size_t n = std::min(end - st.pos, static_cast<std::size_t>(size) - 1);
+		std::memcpy(buf, st.text.data() + st.pos, n);
+		buf[n] = '\0';
+		st.pos += n;
+		st.mid_line = buf[n - 1] != '\n';
+		return buf;
+	} catch (...) {
+		st.failure = std::current_exception();
+		return nullptr;
+	}
+}
+
+// Every problem is a warning naming the line, and only that line is lost: an
+// unknown section or key (a typo), a repeated key (the later one wins, as in
+// systemd's files), a key before any section, a line that is no key = value.
+int on_ini_value(void *user, const char *section, const char *name, const char *value) noexcept
+{
+	auto &st = *static_cast<ini_parse_state *>(user);
+	if (st.failure)
+		return 1;
+	try {
+		const std::size_t line_no = st.line;
+		if (!value) {
+			st.warnings.push_back(at_line(line_no) + "syntax error: " +
+					      tilt::quoted_text(std::string(trim(st.text_of_line(line_no)))) +
+					      " is neither [section] nor key = value, ignoring the line");
+			return 1;
+		}
+		if (section != st.section) {
+			st.section = section;
+			st.section_known = known_section(trim(st.section));
+			if (!st.section.empty() && !st.section_known)
+				st.warnings.push_back(at_line(st.header_line(st.section)) + "unknown section [" +
+						      tilt::escaped_text(std::string(trim(st.section))) +
+						      "], ignoring its keys");
+		}
+		if (st.section.empty()) {
+			st.warnings.push_back(at_line(line_no) + tilt::escaped_text(name) +
+					      " outside any section, ignoring it");
+			return 1;
+		}
+		if (!st.section_known)
+			return 1; // warned once at the section
+		const std::string sec(trim(st.section));
+		if (!find_key(sec, name)) {
+			st.warnings.push_back(at_line(line_no) + "unknown key " + tilt::quoted_text(name) +
+					      " in [" + sec + "], ignoring it");
+			return 1;
+		}
+		const std::string full = sec + "." + name;
+		const auto it = st.found.find(full);
+		if (it != st.found.end())
+			st.warnings.push_back(at_line(line_no) + "[" + sec + "] " + name +
+					      " is given again (first on line " +
+					      std::to_string(it->second.line) + "), using this one");
+		st.found[full] = {line_no, value};
+	} catch (...) {
+		st.failure = std::current_exception();
+	}
+	return 1; // our own warnings say it all; inih's error is only a bad [section]
+}
+
 std::map<std::string, ini_entry> parse_ini(std::string_view text, std::vector<std::string> &warnings)
 {
-	std::map<std::string, ini_entry> found; // "section.key"
-	std::string section;
-	bool section_known = false;
-	std::size_t line_no = 0;
-	std::size_t start = 0;
-	while (start < text.size()) {
-		auto end = text.find('\n', start);
-		if (end == std::string_view::npos)
-			end = text.size();
-		std::string_view line = text.substr(start, end - start);
-		start = end + 1;
-		++line_no;
-		if (line_no == 1 && line.starts_with("\xef\xbb\xbf"))
-			line.remove_prefix(3); // UTF-8 byte order mark
-		if (!line.empty() && line.back() == '\r')
-			line.remove_suffix(1);
-		if (line.find('\0') != std::string_view::npos) {
-			warnings.push_back(at_line(line_no) + "holds a NUL byte, ignoring the line");
-			continue;
-		}
-		std::string l = trim(line);
-		if (l.empty() || l.front() == '#' || l.front() == ';')
-			continue;
-		if (l.front() == '[') {
-			const auto close = l.find(']');
-			if (close == std::string::npos || !trim(std::string_view(l).substr(close + 1)).empty()) {
-				warnings.push_back(at_line(line_no) + "syntax error in section header " +
-						   tilt::quoted_text(l) + ", ignoring the line");
-				continue;
-			}
-			section = trim(std::string_view(l).substr(1, close - 1));
-			section_known = known_section(section);
-			if (!section_known)
-				warnings.push_back(at_line(line_no) + "unknown section [" +
-						   tilt::escaped_text(section) + "], ignoring its keys");
-			continue;
-		}
-		const auto sep = l.find_first_of("=:");
-		if (sep == std::string::npos || sep == 0) {
-			warnings.push_back(at_line(line_no) + "syntax error: " + tilt::quoted_text(l) +
-					   " is neither [section] nor key = value, ignoring the line");
-			continue;
-		}
-		const std::string name = trim(std::string_view(l).substr(0, sep));
-		std::string value = l.substr(sep + 1);
-		for (std::size_t i = 0; i < value.size(); ++i)
-			if (value[i] == ';' && i > 0 && (value[i - 1] == ' ' || value[i - 1] == '\t')) {
-				value.erase(i);
-				break;
-			}
-		value = trim(value);
-		if (section.empty()) {
-			warnings.push_back(at_line(line_no) + tilt::escaped_text(name) +
-					   " outside any section, ignoring it");
-			continue;
-		}
-		if (!section_known)
-			continue; // warned once at the section
-		if (!find_key(section, name)) {
-			warnings.push_back(at_line(line_no) + "unknown key " + tilt::quoted_text(name) +
-					   " in [" + section + "], ignoring it");
-			continue;
-		}
-		const std::string full = section + "." + name;
-		const auto it = found.find(full);
-		if (it != found.end())
-			warnings.push_back(at_line(line_no) + "[" + section + "] " + name +
-					   " is given again (first on line " +
-					   std::to_string(it->second.line) + "), using this one");
-		found[full] = {line_no, value};
-	}
-	return found;
+	set_inih_dialect();
+	ini_parse_state st(text, warnings);
+	const int rc = ini_parse_stream(read_ini_line, &st, on_ini_value, &st);
+	if (st.failure)
+		std::rethrow_exception(st.failure);
+	if (rc == -2)
+		throw std::bad_alloc();
+	// The handler accepts every key, so inih's error (the first only) is a
+	// section header without its ']'. inih hands no more value-less lines after
+	// it, so those go unnamed.
+	if (rc > 0)
+		warnings.push_back(at_line(static_cast<std::size_t>(rc)) +
+				   "syntax error in section header " +
+				   tilt::quoted_text(std::string(trim(st.text_of_line(static_cast<std::size_t>(rc))))) +
+				   ", ignoring the line");
+	return std::move(st.found);
 }
 
 } // namespace
@@ -406,6 +507,20 @@ settings resolve_settings(const std::string &ini_text, const overrides &cli,
 	return s;
 }
 
+namespace {
+
+// True for the null device itself (under any name): a character device with
+// /dev/null's device number. Other devices stay refused.
+bool is_null_device(const std::string &path)
+{
+	struct stat st {};
+	struct stat null {};
+	return ::stat(path.c_str(), &st) == 0 && S_ISCHR(st.st_mode) &&
+	       ::stat("/dev/null", &null) == 0 && S_ISCHR(null.st_mode) && st.st_rdev == null.st_rdev;
+}
+
+} // namespace
+
 settings load_settings(const std::string &path, const overrides &cli,
 		       std::vector<std::string> &warnings)
 {
@@ -420,6 +535,8 @@ settings load_settings(const std::string &path, const overrides &cli,
 			// that was asked for by name must be there.
 			if (path != default_config_path)
 				throw config_error("config file " + path + " does not exist");
+		} else if (is_null_device(path)) {
+			// --config=/dev/null: no file, every default applies.
 		} else if (!std::filesystem::is_regular_file(st)) {
 			throw config_error("config file " + path + " is not a regular file" +
 					   (std::filesystem::is_directory(st) ? " (a directory)" : ""));

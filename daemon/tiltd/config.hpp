@@ -83,9 +83,10 @@ inline constexpr std::uintmax_t max_config_bytes = 1024 * 1024;
 [[nodiscard]] settings resolve_settings(const std::string &ini_text, const overrides &cli,
 					std::vector<std::string> &warnings);
 
-// Reads the file. A missing default_config_path is no error (defaults apply); any
-// other missing path, a directory, FIFO or device, or a file over max_config_bytes
-// throws config_error; an unreadable file is a warning.
+// Reads the file. A missing default_config_path is no error (defaults apply), nor
+// is the null device (--config=/dev/null: no file); any other missing path, a
+// directory, FIFO or other device, or a file over max_config_bytes throws
+// config_error; an unreadable file is a warning.
 [[nodiscard]] settings load_settings(const std::string &path, const overrides &cli,
 				     std::vector<std::string> &warnings);
 

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
+
 #include "config.hpp"
 #include "dummy_scenario.hpp"
 
@@ -180,6 +182,21 @@ TEST(TiltdConfig, ANulByteLosesOnlyItsLine)
 	EXPECT_EQ(s.averaging, 50u);
 }
 
+TEST(TiltdConfig, ABadSectionHeaderAndALongLineAreNamed)
+{
+	std::vector<std::string> w;
+	// Lines far over inih's default 200-byte buffer are read whole, not split.
+	const std::string comment = "# " + std::string(1000, 'c') + "\n";
+	const settings s = resolve_settings("[output]\n" + comment + "deadband = 0.2\n[alarm\n"
+					    "averaging = 7\n  publish_rate = 3\n",
+					    {}, w);
+	EXPECT_TRUE(any_has(w, "line 4", "syntax error in section header '[alarm'")) << w.size();
+	EXPECT_EQ(w.size(), 1u) << w.front();
+	EXPECT_EQ(s.deadband, 0.2);
+	EXPECT_EQ(s.averaging, 7u) << "the keys stay in the section before the bad header";
+	EXPECT_EQ(s.publish_rate, 3.0) << "an indented key is a key, not a continuation";
+}
+
 TEST(TiltdConfig, CommentsAndByteOrderMark)
 {
 	std::vector<std::string> w;
@@ -217,11 +234,50 @@ TEST(TiltdConfig, ANamedFileMustExistAndBeARegularFile)
 		EXPECT_NE(std::string(e.what()).find("not a regular file (a directory)"), std::string::npos)
 			<< e.what();
 	}
-	EXPECT_THROW((void)load_settings("/dev/null", {}, w), config_error);
 	const std::string big = d.write("big.conf", std::string(max_config_bytes + 1, '#'));
 	EXPECT_THROW((void)load_settings(big, {}, w), config_error);
 	const std::string ok = d.write("ok.conf", "[output]\ndeadband = 0.4\n");
 	EXPECT_EQ(load_settings(ok, {}, w).deadband, 0.4);
+	EXPECT_TRUE(w.empty());
+}
+
+TEST(TiltdConfig, TheNullDeviceIsAnEmptyConfiguration)
+{
+	// --config=/dev/null is the usual way to say "no file": every default, no warning.
+	std::vector<std::string> w;
+	EXPECT_EQ(load_settings("/dev/null", {}, w), settings{});
+	EXPECT_TRUE(w.empty()) << w.front();
+	// Also under another name (a symlink to it), and the command line still applies.
+	temp_dir d;
+	const std::string link = d.path + "/null.conf";
+	std::filesystem::create_symlink("/dev/null", link);
+	EXPECT_EQ(load_settings(link, {{"output.deadband", "0.5"}}, w).deadband, 0.5);
+	EXPECT_TRUE(w.empty());
+}
+
+TEST(TiltdConfig, OtherDevicesAndFifosAreRefused)
+{
+	std::vector<std::string> w;
+	for (const char *dev : {"/dev/zero", "/dev/full", "/dev/urandom"}) {
+		if (!std::filesystem::is_character_file(dev))
+			continue;
+		try {
+			(void)load_settings(dev, {}, w);
+			ADD_FAILURE() << dev << " was accepted as the config";
+		} catch (const config_error &e) {
+			EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos)
+				<< e.what();
+		}
+	}
+	temp_dir d;
+	const std::string fifo = d.path + "/fifo.conf";
+	ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+	try {
+		(void)load_settings(fifo, {}, w); // would block here if it were opened
+		ADD_FAILURE() << "a FIFO was accepted as the config";
+	} catch (const config_error &e) {
+		EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+	}
 	EXPECT_TRUE(w.empty());
 }
 
