@@ -134,7 +134,7 @@ TEST(AtomicFile, StreamAndWriteKeepTheirOrder)
 	EXPECT_EQ(slurp(d / "rows.csv"), expect);
 }
 
-// Issue: tiltctl export wrote through PATH.tmp, so a symlink planted there sent
+// Regression: tiltctl export wrote through PATH.tmp, so a symlink planted there sent
 // the export into whatever it named.
 TEST(AtomicFile, SymlinkPlantedAtTheOldTempNameIsNotFollowed)
 {
@@ -148,7 +148,7 @@ TEST(AtomicFile, SymlinkPlantedAtTheOldTempNameIsNotFollowed)
 	EXPECT_EQ(d.entries(), (strings{"cal.json", "cal.json.tmp", "victim"}));
 }
 
-// Issue: "-o /dev/null" as root replaced /dev/null. Never the real one here: a
+// Regression: "-o /dev/null" as root replaced /dev/null. Never the real one here: a
 // FIFO, and symlinks to devices, in a temp dir.
 TEST(AtomicFile, FifoTargetIsRefusedAndKept)
 {

@@ -62,7 +62,7 @@ TEST(ReadFile, MissingFileHasCodeEnoent)
 	EXPECT_THAT(r.what, HasSubstr("cannot read " + (d / "none").string() + ": it does not exist"));
 }
 
-// Issue: tiltd's startup read a calibration that was a FIFO and waited forever.
+// Regression: tiltd's startup read a calibration that was a FIFO and waited forever.
 // Bounded by an alarm: if the reader blocks, the test dies instead of hanging.
 TEST(ReadFile, FifoIsRefusedWithoutBlocking)
 {
@@ -74,7 +74,7 @@ TEST(ReadFile, FifoIsRefusedWithoutBlocking)
 	EXPECT_THAT(r.what, HasSubstr((d / "fifo").string() + ": it is a FIFO, not a regular file"));
 }
 
-// Issue: /dev/zero as a calibration ended in std::bad_alloc.
+// Regression: /dev/zero as a calibration ended in std::bad_alloc.
 TEST(ReadFile, DevicesAreRefusedUnread)
 {
 	EXPECT_THAT(refusal("/dev/zero").what, HasSubstr("/dev/zero: it is a character device, not a regular file"));
@@ -83,7 +83,7 @@ TEST(ReadFile, DevicesAreRefusedUnread)
 	EXPECT_THAT(refusal(d / "zero").what, HasSubstr("character device"));
 }
 
-// Issue: tiltctl import DIRECTORY said "file is empty".
+// Regression: tiltctl import DIRECTORY said "file is empty".
 TEST(ReadFile, DirectoryIsNamedAsOne)
 {
 	temp_dir d;

@@ -378,7 +378,7 @@ TEST(Store, ConcurrentReadersNeverSeeAPartialFile)
 
 // ---------------------------------------------------------------- steps label
 
-// Issue: "steps": "" with six-position coefficients showed "uncalibrated" while
+// Regression: "steps": "" with six-position coefficients showed "uncalibrated" while
 // the coefficients were applied.
 TEST(StoreSteps, CoefficientsWithoutTheirStepAreRefused)
 {
@@ -398,7 +398,7 @@ TEST(StoreSteps, CoefficientsWithoutTheirStepAreRefused)
 		    HasSubstr("axes.x.offset_g.a/b holds an offset tempco"));
 }
 
-// Issue: a label claiming more than the coefficients hold gave a too-small Accuracy.
+// Regression: a label claiming more than the coefficients hold gave a too-small Accuracy.
 TEST(StoreSteps, StepsWithoutTheirCoefficientsAreRefused)
 {
 	auto zero_k = [](auto &j) {
@@ -499,7 +499,7 @@ std::string load_refusal(const fs::path &p)
 
 } // namespace
 
-// Issue: tiltd's startup blocked forever on a calibration that was a FIFO.
+// Regression: tiltd's startup blocked forever on a calibration that was a FIFO.
 TEST(StoreInput, FifoIsRefusedWithoutBlocking)
 {
 	temp_dir d;
@@ -511,7 +511,7 @@ TEST(StoreInput, FifoIsRefusedWithoutBlocking)
 				   ": it is a FIFO, not a regular file"));
 }
 
-// Issue: /dev/zero as the calibration ended in std::bad_alloc.
+// Regression: /dev/zero as the calibration ended in std::bad_alloc.
 TEST(StoreInput, DevicesAndHugeFilesAreRefused)
 {
 	temp_dir d;
@@ -525,7 +525,7 @@ TEST(StoreInput, DevicesAndHugeFilesAreRefused)
 	EXPECT_THAT(load_refusal(d.path() / "dir.json"), HasSubstr("dir.json: it is a directory"));
 }
 
-// Issue: calibrate -o / export renamed over anything, devices included.
+// Regression: calibrate -o / export renamed over anything, devices included.
 TEST(StoreInput, SaveRefusesAFifoOrADeviceLink)
 {
 	temp_dir d;
