@@ -24,7 +24,7 @@ SUITE=setup
 
 note "kernel $(uname -r), $(nproc) cpu"
 core="industrialio kfifo_buf industrialio-triggered-buffer crc-itu-t"
-# 6.1 has no IIO software triggers (docs/kernel-testing.md); 6.12 has them as modules.
+# 6.1 has no IIO software triggers (docs/testing-in-qemu.md); 6.12 has them as modules.
 if kmod -n -q industrialio-sw-trigger; then
 	core="$core configfs industrialio-sw-trigger iio-trig-hrtimer"
 fi
