@@ -228,7 +228,9 @@ struct adxc1500_chip_info {
 };
 
 /* DRDY timestamps kept for the trigger handler, see adxc1500_sample_time() */
-#define ADXC1500_DRDY_RING			4
+#define ADXC1500_DRDY_RING			16
+/* bursts the DATA_CNTR-to-DRDY offset is judged over, see adxc1500_cntr_offset() */
+#define ADXC1500_CNTR_WINDOW			8
 
 /**
  * struct adxc1500_state - driver state, in iio_priv()
@@ -249,9 +251,10 @@ struct adxc1500_chip_info {
  * @cntr_valid:		@last_cntr holds a value of this buffer session
  * @drdy_seq:		DRDY interrupts seen, written by the hard handler only
  * @drdy_ts:		their timestamps, by @drdy_seq modulo the ring size
- * @cntr_seq_off:	DATA_CNTR minus @drdy_seq (mod 2^16), learnt from a
- *			burst no DRDY overlapped; trigger handler only
- * @cntr_seq_valid:	@cntr_seq_off holds a value of this buffer session
+ * @cntr_seq_lo:	lowest DATA_CNTR minus @drdy_seq (mod 2^16) each of
+ *			the last bursts allows; trigger handler only
+ * @cntr_seq_hi:	highest such offset each of them allows
+ * @cntr_seq_n:		bursts of this buffer session, for the two above
  * @counters:		error and sample counters, read through debugfs
  * @reg_xfer:		register access: command frame, then two NOP frames
  * @burst_xfer:		burst: command frame, then the 16-byte answer
@@ -280,8 +283,9 @@ struct adxc1500_state {
 	bool cntr_valid;
 	atomic_t drdy_seq;
 	s64 drdy_ts[ADXC1500_DRDY_RING];
-	u16 cntr_seq_off;
-	bool cntr_seq_valid;
+	u16 cntr_seq_lo[ADXC1500_CNTR_WINDOW];
+	u16 cntr_seq_hi[ADXC1500_CNTR_WINDOW];
+	unsigned int cntr_seq_n;
 	atomic_long_t counters[ADXC1500_CNT_NUM];
 	struct spi_transfer reg_xfer[3];
 	struct spi_transfer burst_xfer[2];
@@ -1131,39 +1135,75 @@ static irqreturn_t adxc1500_drdy_irq(int irq, void *data)
 }
 
 /*
- * The time of the sample a burst brought is the DRDY of that sample. The one
- * that started the handler (pf->timestamp) belongs to an older sample when
- * the handler ran a period late. No DRDY during the burst: the sample is the
- * last DRDY's. One or more during it: DATA_CNTR, against the counter-to-DRDY
- * offset learnt from a burst without overlap, says which. Otherwise (another
- * trigger, or no offset yet) the trigger's time is all there is.
+ * The time of the sample a burst brought is the DRDY of that sample, which
+ * is not the one that started the handler (pf->timestamp) when the handler
+ * ran late. DATA_CNTR names the sample, @drdy_seq counts DRDYs, and the two
+ * differ by a constant offset for as long as no DRDY is missed. A burst read
+ * between DRDY counts @seq_before and @seq_after brought the sample of one
+ * of DRDYs @seq_before ... @seq_after + 1 (the last: latched, its interrupt
+ * not handled yet), so it bounds the offset to an interval. The usual burst,
+ * no DRDY during it, brings the last counted DRDY's sample and the interval's
+ * top is the offset; over the last few bursts the offset is then the lowest
+ * top, as long as no burst's bottom lies above it. When one does the offset
+ * moved (a missed DRDY, a reset) and the bursts before are forgotten.
  */
+static u16 adxc1500_cntr_offset(struct adxc1500_state *st, u16 cntr,
+				unsigned int seq_before, unsigned int seq_after)
+{
+	unsigned int i = st->cntr_seq_n % ADXC1500_CNTR_WINDOW;
+	unsigned int n;
+	s16 top = 0, bottom = S16_MIN;
+	u16 lo, hi;
+
+	lo = cntr - (u16)seq_after - 1;
+	hi = cntr - (u16)seq_before;
+	st->cntr_seq_lo[i] = lo;
+	st->cntr_seq_hi[i] = hi;
+	st->cntr_seq_n++;
+
+	n = min_t(unsigned int, st->cntr_seq_n, ADXC1500_CNTR_WINDOW);
+	for (i = 0; i < n; i++) {
+		top = min_t(s16, top, (s16)(st->cntr_seq_hi[i] - hi));
+		bottom = max_t(s16, bottom, (s16)(st->cntr_seq_lo[i] - hi));
+	}
+	if (top >= bottom)
+		return hi + top;
+
+	st->cntr_seq_lo[0] = lo;
+	st->cntr_seq_hi[0] = hi;
+	st->cntr_seq_n = 1;
+	return hi;
+}
+
+/* The nominal sample period, for a DRDY that is no longer in the ring */
+static s64 adxc1500_period_ns(struct adxc1500_state *st)
+{
+	return div_u64((u64)(READ_ONCE(st->dec_rate) + 1U) * NSEC_PER_SEC,
+		       st->info->int_clk_hz);
+}
+
 static s64 adxc1500_sample_time(struct adxc1500_state *st,
 				unsigned int seq_before, unsigned int seq_after,
-				u16 cntr, s64 trigger_ts)
+				u16 cntr, s64 read_end_ts)
 {
-	unsigned int seq;
-	u16 d;
+	u16 off = adxc1500_cntr_offset(st, cntr, seq_before, seq_after);
+	s16 back = (s16)((u16)seq_after - (u16)(cntr - off));
+	unsigned int seq, newest;
+	s64 ts;
 
-	if (seq_after == seq_before) {
-		if (!seq_before)
-			return trigger_ts;
-		st->cntr_seq_off = cntr - (u16)seq_before;
-		st->cntr_seq_valid = true;
-		seq = seq_before;
-	} else {
-		if (!st->cntr_seq_valid)
-			return trigger_ts;
-		d = (u16)(cntr - st->cntr_seq_off) - (u16)seq_before;
-		if (d > seq_after - seq_before)
-			return trigger_ts;
-		seq = seq_before + d;
-	}
-	/* the slot may be rewritten by now */
-	if (seq_after - seq >= ADXC1500_DRDY_RING - 1)
-		return trigger_ts;
+	/* latched before the burst, its interrupt not handled yet */
+	if (back < 0)
+		return read_end_ts;
 
-	return READ_ONCE(st->drdy_ts[seq % ADXC1500_DRDY_RING]);
+	seq = seq_after - back;
+	ts = READ_ONCE(st->drdy_ts[seq % ADXC1500_DRDY_RING]);
+	/* the slot is good unless the ring came round to it meanwhile */
+	newest = atomic_read_acquire(&st->drdy_seq);
+	if (newest - seq < ADXC1500_DRDY_RING)
+		return ts;
+
+	ts = READ_ONCE(st->drdy_ts[newest % ADXC1500_DRDY_RING]);
+	return ts - (s64)(newest - seq) * adxc1500_period_ns(st);
 }
 
 static irqreturn_t adxc1500_trigger_handler(int irq, void *p)
@@ -1176,12 +1216,13 @@ static irqreturn_t adxc1500_trigger_handler(int irq, void *p)
 	unsigned int seq_before, seq_after;
 	u16 crc, status, cntr;
 	unsigned int i, n = 0;
-	s64 ts;
+	s64 ts, read_end_ts;
 	u32 frame;
 	int ret;
 
 	seq_before = atomic_read_acquire(&st->drdy_seq);
 	ret = spi_sync(st->spi, &st->burst_msg);
+	read_end_ts = iio_get_time_ns(indio_dev);
 	seq_after = atomic_read_acquire(&st->drdy_seq);
 	if (ret) {
 		adxc1500_count(st, ADXC1500_CNT_SPI);
@@ -1207,7 +1248,7 @@ static irqreturn_t adxc1500_trigger_handler(int irq, void *p)
 	st->last_cntr = cntr;
 	st->cntr_valid = true;
 	ts = own ? adxc1500_sample_time(st, seq_before, seq_after, cntr,
-					pf->timestamp) : pf->timestamp;
+					read_end_ts) : pf->timestamp;
 
 	/*
 	 * The command frame brought the answer to the frame before it: its
@@ -1258,7 +1299,7 @@ static int adxc1500_buffer_preenable(struct iio_dev *indio_dev)
 	struct adxc1500_state *st = iio_priv(indio_dev);
 
 	st->cntr_valid = false;
-	st->cntr_seq_valid = false;
+	st->cntr_seq_n = 0;
 
 	return 0;
 }
