@@ -20,7 +20,8 @@ declare -A SETS=(
 	[userspace]="build-essential cmake pkg-config
 		libiio-dev libgpiod-dev libsystemd-dev
 		nlohmann-json3-dev libcli11-dev libinih-dev zlib1g-dev
-		libgtest-dev libgmock-dev libbenchmark-dev python3 dbus-daemon"
+		libgtest-dev libgmock-dev libbenchmark-dev python3 dbus-daemon
+		scdoc man-db"
 	[dbus]="dbus-daemon dbus-bin libglib2.0-bin systemd"
 	[bench]="valgrind"
 	[kernel]="linux-headers-amd64 linux-source sparse dwarves
