@@ -62,6 +62,7 @@ test-unit: userspace
 test-dbus: userspace
 	@bash scripts/deps.sh dbus
 	bash tests/dbus/run.sh $(BUILD)
+	bash tests/dbus/examples.sh $(BUILD)
 
 test-kernel: userspace
 	@bash scripts/deps.sh kernel

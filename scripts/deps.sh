@@ -22,7 +22,7 @@ declare -A SETS=(
 		nlohmann-json3-dev libcli11-dev libinih-dev zlib1g-dev
 		libgtest-dev libgmock-dev libbenchmark-dev python3 dbus-daemon
 		scdoc man-db"
-	[dbus]="dbus-daemon dbus-bin libglib2.0-bin systemd"
+	[dbus]="dbus-daemon dbus-bin libglib2.0-bin systemd python3-gi gir1.2-glib-2.0"
 	[bench]="valgrind"
 	[kernel]="linux-headers-amd64 linux-source sparse dwarves
 		device-tree-compiler dt-schema
