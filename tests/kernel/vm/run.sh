@@ -143,10 +143,13 @@ boot() { # boot <tag>
 	# dies before saving dmesg still leaves its oops behind. watchdog_thresh=60:
 	# software emulation on a busy host starves the guest for tens of seconds,
 	# which the default 20 s soft-lockup detector reports as a lockup.
+	# no_timer_check: the boot-time check that the IO-APIC timer ticks counts
+	# ticks in a busy loop; a starved vCPU misses them and the kernel panics
+	# ("IO-APIC + timer doesn't work!", seen at a host load of 16).
 	timeout --foreground -k 5 "$TIMEOUT" qemu-system-x86_64 \
 		-m 512 -smp 1 -nographic -no-reboot -nic none \
 		-kernel "$vmlinuz" -initrd "$out/initrd.gz" \
-		-append "console=ttyS0 quiet loglevel=5 panic=-1 watchdog_thresh=60" \
+		-append "console=ttyS0 quiet loglevel=5 panic=-1 watchdog_thresh=60 no_timer_check" \
 		-virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
 		-virtfs "local,path=$ROOT,mount_tag=checkout,security_model=none,readonly=on,multidevs=remap" \
 		-virtfs "local,path=$out/results,mount_tag=results,security_model=none" \
