@@ -58,6 +58,9 @@ void pipeline::refresh_coefficients(double t) const
 		c.k2[i] = i < n ? cal_.axis[i].k2 : 0.0;
 		c.k3[i] = i < n ? cal_.axis[i].k3 : 0.0;
 	}
+	const auto track = track_.at(celsius(t));
+	for (unsigned i = 0; i < 3; ++i)
+		c.track[i] = i < n ? track[i].offset.value() : 0.0;
 	c.linear_only = std::all_of(c.k2.begin(), c.k2.end(), [](double k) { return k == 0.0; }) &&
 			std::all_of(c.k3.begin(), c.k3.end(), [](double k) { return k == 0.0; });
 	c.temperature = t;
@@ -107,6 +110,8 @@ std::array<double, 3> pipeline::correct(const std::array<double, 3> &raw) const
 	if (!c.linear_only)
 		for (std::size_t i = 0; i < 3; ++i)
 			a[i] -= (c.k2[i] + c.k3[i] * a[i]) * a[i] * a[i];
+	for (std::size_t i = 0; i < 3; ++i)
+		a[i] -= c.track[i];
 	return a;
 }
 
@@ -186,6 +191,12 @@ void pipeline::set_calibration(const calibration &cal)
 	cal_ = cal;
 	coef_.valid = false;
 	restart_mean();
+}
+
+void pipeline::set_offset_correction(const tilt::offset_correction &c)
+{
+	track_ = c;
+	coef_.valid = false;
 }
 
 void pipeline::set_mount(const matrix3 &mount)

@@ -22,6 +22,7 @@
 #include "tilt/accuracy.hpp"
 #include "tilt/averaging.hpp"
 #include "tilt/calibration.hpp"
+#include "tilt/offset_tracker.hpp"
 #include "tilt/physical_range.hpp"
 #include "tilt/reading.hpp"
 #include "tilt/sample.hpp"
@@ -75,6 +76,11 @@ public:
 	void set_calibration(const calibration &cal);
 	[[nodiscard]] const tilt::calibration &current_calibration() const { return cal_; }
 	void set_mount(const matrix3 &mount);
+	// The in-service offset correction (offset_tracker.hpp), subtracted from the
+	// calibrated mean at the reading's temperature. The mean does not restart:
+	// it is applied to the mean, never to the samples.
+	void set_offset_correction(const tilt::offset_correction &c);
+	[[nodiscard]] const tilt::offset_correction &offset_correction() const { return track_; }
 
 	// Forget all samples (averaging and stationarity state).
 	void reset();
@@ -85,6 +91,8 @@ public:
 	// Samples rejected as beyond the physical range since construction or reset().
 	[[nodiscard]] std::uint64_t rejected() const { return rejected_; }
 	[[nodiscard]] std::uint64_t motion_events() const { return detector_.motion_events(); }
+	// The detector's verdict after the newest sample (the stationary periods).
+	[[nodiscard]] bool stationary() const { return detector_.stationary(); }
 	// Corrected sensor-frame accelerometer of the current mean (g).
 	[[nodiscard]] std::array<g_force, 3> mean_accel() const;
 
@@ -96,6 +104,7 @@ private:
 		std::array<double, 3> t{};
 		std::array<double, 3> k2{};
 		std::array<double, 3> k3{};
+		std::array<double, 3> track{}; // the offset correction at this temperature
 		bool linear_only = true;
 		double temperature = 0.0;
 		bool valid = false;
@@ -108,6 +117,7 @@ private:
 
 	pipeline_config cfg_;
 	tilt::calibration cal_;
+	tilt::offset_correction track_;
 	stationarity_detector detector_;
 	running_mean<3> window_;
 	block_mean<3> block_;
