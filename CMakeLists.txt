@@ -17,6 +17,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
                     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
                     -Wformat=2 -Werror)
+include(cmake/sanitizers.cmake)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)

@@ -16,6 +16,9 @@ foreach(src ${UNIT_TESTS})
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
 endforeach()
 
+# The fuzz harnesses; in every build their corpora and found crashers are replayed.
+add_subdirectory(fuzz)
+
 # The iio backend against a fake libiio (its own binary: it links the fake).
 add_subdirectory(fake_iio)
 

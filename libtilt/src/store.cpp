@@ -15,6 +15,7 @@
 
 #include "tilt/atomic_file.hpp"
 #include "tilt/error.hpp"
+#include "tilt/message_text.hpp"
 #include "tilt/read_file.hpp"
 #include "tilt/utf8.hpp"
 
@@ -303,11 +304,12 @@ public:
 	static void only_known(const json &obj, const std::array<const char *, N> &known,
 			       const std::string &path)
 	{
-		for (const auto &[k, v] : obj.items()) {
+		for (const auto &item : obj.items()) {
+			const std::string &k = item.key(); // a lambda cannot capture a binding in clang 14
 			if (std::none_of(known.begin(), known.end(),
 					 [&](const char *name) { return k == name; }))
-				throw store_error("unknown field '" + path + k +
-						  "' (not part of format version " +
+				throw store_error("unknown field " + tilt::quoted_text(path + k) +
+						  " (not part of format version " +
 						  std::to_string(calibration_format_version) + ")");
 		}
 	}
@@ -396,7 +398,7 @@ calibration parse_checked(std::string_view text, const part_identity &expect)
 	body.erase("crc32");
 	const std::string computed = crc_hex(body.dump());
 	if (stored != computed)
-		throw store_error("checksum mismatch: stored crc32 " + stored + ", computed " +
+		throw store_error("checksum mismatch: stored crc32 " + tilt::quoted_text(stored) + ", computed " +
 				  computed + " (the file was modified or damaged)");
 
 	reader::only_known(doc, top_keys, "");
