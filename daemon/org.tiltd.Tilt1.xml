@@ -66,7 +66,8 @@
 
   <!-- Privileged (root and group tilt): calibration on the bench or in a chamber.
        Errors: org.tiltd.Error.InvalidArgument, .Busy, .NoSensor, .NotStationary,
-       .Cancelled, .NotEnoughCaptures, .InvalidCalibration, .NothingPending,
+       .ImplausibleCapture, .Cancelled, .NotEnoughCaptures, .InvalidCalibration,
+       .NothingPending,
        .StoreFailed, .AccessDenied (caller not root, not the daemon's user,
        not in group tilt). -->
   <interface name="org.tiltd.Tilt1.Calibration">
@@ -74,7 +75,13 @@
          the capture; the temperature is recorded from the sensor. Replies when the
          capture is complete; CaptureProgress is emitted on the way. A capture is
          restarted when the part moves, and fails with NotStationary after 10 s
-         of motion. position: level, +x, -x, +y, -y, +z, -z, or a linearity point:
+         of motion. A capture whose mean is farther from the position's expected
+         reading than a part within its specification can be (offset, drift,
+         gain, nonlinearity, cross-axis and the noise of the mean, per axis) is
+         not kept: ImplausibleCapture, naming the axis, what it read and by how
+         many mg it is off. Compute names such a capture (an imported one) the
+         same way. The temperature counts as measured only when the sensor has
+         one. position: level, +x, -x, +y, -y, +z, -z, or a linearity point:
          angle:DEG (alias pitch:DEG, about the y axis) or roll:DEG (about the x
          axis), DEG in -90..90. samples: 16..100000. -->
     <method name="Capture">

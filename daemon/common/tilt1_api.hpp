@@ -24,6 +24,13 @@ inline constexpr const char *no_sensor = "org.tiltd.Error.NoSensor";
 inline constexpr const char *not_stationary = "org.tiltd.Error.NotStationary";
 inline constexpr const char *cancelled = "org.tiltd.Error.Cancelled";
 inline constexpr const char *not_enough_captures = "org.tiltd.Error.NotEnoughCaptures";
+// A capture whose mean does not match its position within the part's specified
+// errors (the part was held otherwise): refused at Capture, named at Compute.
+inline constexpr const char *implausible_capture = "org.tiltd.Error.ImplausibleCapture";
+// Measure: the bound was not reached in time; the bound is below what the part
+// can reach at all (the message says what it can).
+inline constexpr const char *measure_timed_out = "org.tiltd.Error.MeasureTimedOut";
+inline constexpr const char *accuracy_unreachable = "org.tiltd.Error.AccuracyUnreachable";
 inline constexpr const char *invalid_calibration = "org.tiltd.Error.InvalidCalibration";
 inline constexpr const char *nothing_pending = "org.tiltd.Error.NothingPending";
 inline constexpr const char *store_failed = "org.tiltd.Error.StoreFailed";

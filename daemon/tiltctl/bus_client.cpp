@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
+#include <cstdio>
 #include <csignal>
 #include <cstring>
 #include <string_view>
@@ -36,6 +38,17 @@ void add_bus_options(CLI::App &cmd, bus_options &opts)
 		->capture_default_str();
 	cmd.add_option("--bus-address", opts.address,
 		       "Connect to this D-Bus address instead (e.g. unix:path=/run/x/bus)");
+	cmd.add_option("--bus-timeout", opts.timeout_s,
+		       "Seconds to wait for the bus to answer the connection and each call")
+		->check(CLI::Range(0.001, 3600.0))
+		->capture_default_str();
+}
+
+std::chrono::microseconds bus_timeout(const bus_options &opts)
+{
+	const double s = std::isfinite(opts.timeout_s) ? std::clamp(opts.timeout_s, 0.001, 3600.0)
+						       : bus_options::default_bus_timeout_s;
+	return std::chrono::microseconds{static_cast<long long>(s * 1e6)};
 }
 
 bus_error::bus_error(std::string name, const std::string &message)
@@ -50,6 +63,16 @@ exit_code bus_error::code() const
 		"org.freedesktop.DBus.Error.NameHasNoOwner",
 		"org.freedesktop.DBus.Error.NoServer",
 		"org.freedesktop.DBus.Error.Disconnected",
+		// Nothing answered within --bus-timeout: a hung tiltd or bus.
+		"org.freedesktop.DBus.Error.Timeout",
+		"org.freedesktop.DBus.Error.NoReply",
+		// A connection that broke after it was made (sd-bus names errnos so).
+		"System.Error.ECONNREFUSED",
+		"System.Error.ECONNRESET",
+		"System.Error.ENOTCONN",
+		"System.Error.EHOSTUNREACH",
+		"System.Error.ENETUNREACH",
+		"System.Error.EPIPE",
 		"org.freedesktop.systemd1.NoSuchUnit",
 		tilt1::error::no_sensor,
 	};
@@ -84,7 +107,7 @@ void check(int r, const char *what)
 			std::string(what) + ": " + std::strerror(-r));
 }
 
-bus_client::bus_client(const bus_options &opts)
+bus_client::bus_client(const bus_options &opts) : timeout_(bus_timeout(opts))
 {
 	int r = 0;
 	std::string where;
@@ -104,17 +127,69 @@ bus_client::bus_client(const bus_options &opts)
 		where = "the system bus";
 		r = sd_bus_open_system(&bus_);
 	}
+	if (r >= 0)
+		r = sd_bus_set_method_call_timeout(bus_, static_cast<std::uint64_t>(timeout_.count()));
 	if (r < 0) {
-		bus_ = sd_bus_flush_close_unref(bus_);
+		// Not flushed: a flush waits for a connection that may never come.
+		bus_ = sd_bus_close_unref(bus_);
 		// No bus means no tiltd either: the caller reports "unavailable".
 		throw bus_error("org.freedesktop.DBus.Error.NoServer",
 				"cannot connect to " + where + ": " + std::strerror(-r));
+	}
+	try {
+		wait_ready(where);
+	} catch (...) {
+		bus_ = sd_bus_close_unref(bus_);
+		throw;
 	}
 }
 
 bus_client::~bus_client()
 {
-	sd_bus_flush_close_unref(bus_);
+	// A flush on a bus that is not running would wait for it to come up.
+	if (sd_bus_is_ready(bus_) > 0)
+		sd_bus_flush(bus_);
+	sd_bus_close_unref(bus_);
+}
+
+void bus_client::wait_ready(const std::string &where)
+{
+	// sd-bus connects in the background (a TCP connect, authentication, Hello)
+	// and would wait up to its own 90 s authentication timeout at the first
+	// call; a refused or broken connection would surface there as a plain errno.
+	// Wait here, bounded, and name the outcome.
+	using namespace std::chrono;
+	const auto deadline = steady_clock::now() + timeout_;
+	auto unreachable = [&](int r) {
+		return bus_error("org.freedesktop.DBus.Error.NoServer",
+				 "cannot connect to " + where + ": " + std::strerror(-r));
+	};
+	for (;;) {
+		int r = sd_bus_is_ready(bus_);
+		if (r > 0)
+			return;
+		if (r < 0)
+			throw unreachable(r);
+		r = sd_bus_process(bus_, nullptr);
+		if (r < 0)
+			throw unreachable(r);
+		if (r > 0)
+			continue;
+		const auto now = steady_clock::now();
+		if (now >= deadline) {
+			std::array<char, 32> secs{};
+			std::snprintf(secs.data(), secs.size(), "%g",
+				      duration<double>(timeout_).count());
+			throw bus_error("org.freedesktop.DBus.Error.Timeout",
+					"no answer from " + where + " within " + secs.data() +
+						" s (--bus-timeout): nothing there speaks D-Bus, or it hangs");
+		}
+		const auto wait = std::min(duration_cast<microseconds>(deadline - now),
+					   microseconds{200000});
+		r = sd_bus_wait(bus_, static_cast<std::uint64_t>(wait.count()));
+		if (r < 0 && r != -EINTR)
+			throw unreachable(r);
+	}
 }
 
 message_ptr bus_client::call(const char *interface, const char *member, const append_fn &append,
@@ -133,6 +208,15 @@ message_ptr bus_client::call(const char *interface, const char *member, const ap
 	const int r = sd_bus_call(bus_, m.get(), static_cast<std::uint64_t>(timeout.count()),
 				  &err.e, &reply);
 	if (r < 0) {
+		if (r == -ETIMEDOUT) {
+			const auto waited = timeout.count() > 0 ? timeout : timeout_;
+			std::array<char, 32> secs{};
+			std::snprintf(secs.data(), secs.size(), "%g",
+				      std::chrono::duration<double>(waited).count());
+			throw bus_error("org.freedesktop.DBus.Error.Timeout",
+					std::string(member) + ": no answer from tiltd within " +
+						secs.data() + " s");
+		}
 		if (sd_bus_error_is_set(&err.e))
 			throw bus_error(err.e.name, err.e.message ? err.e.message : "");
 		check(r, member);

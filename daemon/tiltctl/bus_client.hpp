@@ -28,6 +28,11 @@ inline constexpr const char *calibration_interface = tilt1::calibration_interfac
 struct bus_options {
 	std::string bus = "system"; // system | session
 	std::string address;        // overrides --bus: a D-Bus address (unix:path=...)
+	// --bus-timeout: the longest wait for the connection (authentication and
+	// Hello) and for the answer to a call that does not set its own. A socket
+	// that accepts and never answers, or a tiltd that hangs, ends in this.
+	double timeout_s = default_bus_timeout_s;
+	static constexpr double default_bus_timeout_s = 10.0;
 };
 
 void add_bus_options(CLI::App &cmd, bus_options &opts);
@@ -70,6 +75,7 @@ public:
 	[[nodiscard]] sd_bus *get() const { return bus_; }
 
 	// A method call on tiltd's object; returns the reply, throws bus_error.
+	// `timeout` 0 is the --bus-timeout.
 	message_ptr call(const char *interface, const char *member, const append_fn &append = {},
 			 std::chrono::microseconds timeout = std::chrono::microseconds{0});
 
@@ -82,9 +88,19 @@ public:
 	// or when interrupted (SIGINT/SIGTERM, see interrupted()).
 	bool run_until(const std::function<bool()> &done, std::chrono::steady_clock::time_point deadline);
 
+	// The --bus-timeout in effect.
+	[[nodiscard]] std::chrono::microseconds timeout() const { return timeout_; }
+
 private:
+	// Until the bus is ready (authenticated, Hello answered) or the timeout.
+	void wait_ready(const std::string &where);
+
 	sd_bus *bus_ = nullptr;
+	std::chrono::microseconds timeout_;
 };
+
+// The --bus-timeout in microseconds (at least 1 ms).
+[[nodiscard]] std::chrono::microseconds bus_timeout(const bus_options &opts);
 
 // Decode the value at the read position (any signature) into JSON: a{sv} and
 // other dicts become objects, arrays and structs arrays, NaN stays NaN (dumped

@@ -219,7 +219,11 @@ extern "C" int on_properties_changed(sd_bus_message *m, void *userdata, sd_bus_e
 
 void cmd_watch(context &ctx, const bus_options &opts, unsigned count, double timeout_s)
 {
-	bus_client bus(opts);
+	// --timeout bounds the whole watch, the connection and the first Ping too.
+	bus_options bounded = opts;
+	if (timeout_s > 0)
+		bounded.timeout_s = std::min(bounded.timeout_s, timeout_s);
+	bus_client bus(bounded);
 	watch_state st;
 	st.ctx = &ctx;
 	sd_bus_slot *raw = nullptr;

@@ -8,6 +8,7 @@
 #include "bus_errors.hpp"
 #include "log.hpp"
 #include "tilt/error.hpp"
+#include "tilt/orientation_check.hpp"
 #include "tilt/store.hpp"
 
 namespace tiltd {
@@ -110,7 +111,8 @@ void calibration_service::capture(const std::string &position, unsigned samples,
 		throw bus_error(error::busy, "a capture at " + capture_->position_name() + " is running");
 	const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
 		std::chrono::duration<double>(cfg_.capture_timeout));
-	capture_.emplace(where, samples, cfg_.stationarity, timeout, progress_interval);
+	capture_.emplace(link_.backend()->info(), where, samples, cfg_.stationarity, timeout,
+			 progress_interval);
 	reply_ = std::move(reply);
 	progress_due_ = false;
 	log_info("Capture at " + capture_->position_name() + " of " + std::to_string(samples) + " samples started");
@@ -134,7 +136,7 @@ void calibration_service::finish_capture()
 {
 	if (capture_->state() == tilt::capture_state::failed) {
 		// A copy: fail_capture() destroys the session that owns the text.
-		fail_capture(error::not_stationary, capture_->failure());
+		fail_capture(capture_->failure_error(), capture_->failure());
 		return;
 	}
 	const tilt::capture_result r = capture_->result();
@@ -194,6 +196,8 @@ std::string calibration_service::compute(const std::string &method)
 		throw bus_error(error::not_enough_captures, "no captures taken yet: call Capture first");
 	try {
 		pending_ = tilt::calibrate(captures_, options_for(m));
+	} catch (const tilt::implausible_capture_error &e) {
+		throw bus_error(error::implausible_capture, e.what());
 	} catch (const tilt::calibration_error &e) {
 		throw bus_error(error::not_enough_captures, e.what());
 	}

@@ -29,8 +29,11 @@ serial, position). A capture without metadata is of an unidentified part.
 *-h*, *--help*
 	Help for tiltctl or for a command.
 
-Online commands also take *--bus* *system*|*session* (default: system) and
-*--bus-address* _ADDRESS_ (e.g. unix:path=/run/x/bus).
+Online commands also take *--bus* *system*|*session* (default: system),
+*--bus-address* _ADDRESS_ (e.g. unix:path=/run/x/bus) and *--bus-timeout* _S_
+(default 10): the longest wait for the bus to accept the connection and for
+each answer. A socket that never answers, a hung tiltd or an unreachable
+*tcp:* address ends in exit status 3, the D-Bus error named.
 
 # OFFLINE COMMANDS
 

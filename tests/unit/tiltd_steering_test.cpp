@@ -110,7 +110,7 @@ TEST(TiltdSteering, ACaptureStartedDuringTheTurnWaitsForStillness)
 	dummy_steering steer(parse_dummy_steps("steps=level/-y"));
 	(void)read_mean(b, 200);
 	(void)steer.next_position(b);
-	capture_session c(tilt::parse_position("-y"), 300, {}, seconds(10), milliseconds(100));
+	capture_session c(b.info(), tilt::parse_position("-y"), 300, {}, seconds(10), milliseconds(100));
 	capture_step st;
 	std::size_t fed = 0;
 	while (!st.finished && fed < 5000) {
