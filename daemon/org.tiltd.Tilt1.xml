@@ -62,6 +62,45 @@
     <method name="GetSnapshot">
       <arg name="snapshot" type="a{sv}" direction="out"/>
     </method>
+    <!-- Measure until accurate: wait for one reading whose Accuracy is at most
+         accuracy_deg and return it. While the part is at rest tiltd averages
+         longer and longer (a mean of its own beside the published one, up to
+         timeout_s × SampleRate samples, at most 100000; motion restarts it, as
+         it does the published mean), so the noise part of Accuracy falls until
+         the bound is met; a reading is judged from 100 samples on. Asynchronous:
+         any number of callers (up to 16 at once) wait side by side, the loop
+         never blocks; a caller that leaves the bus is forgotten.
+         accuracy_deg: > 0 and <= 90. timeout_s: 1..3600.
+         Errors: org.tiltd.Error.InvalidArgument (names the argument);
+         .AccuracyUnreachable (the bound is below what this part can reach at
+         rest even with the longest mean: the message says what it can reach,
+         e.g. "±0.001° is below what this part can reach here: ±4.123° at best");
+         .NotStationary (the part kept moving for the capture timeout, 10 s by
+         default, or never stood still for 100 samples before the timeout);
+         .MeasureTimedOut (at rest, the bound was not reached in time: the best
+         reached is named); .NoSensor (no sensor, or it went away meanwhile);
+         .Busy (16 measurements waiting); .Cancelled (tiltd is stopping). -->
+    <method name="Measure">
+      <arg name="accuracy_deg" type="d" direction="in"/>
+      <arg name="timeout_s" type="u" direction="in"/>
+      <!-- The reading: degrees, ± degrees (its Accuracy, <= accuracy_deg), °C,
+           and the number of samples in its mean. -->
+      <arg name="pitch" type="d" direction="out"/>
+      <arg name="roll" type="d" direction="out"/>
+      <arg name="accuracy" type="d" direction="out"/>
+      <arg name="temperature" type="d" direction="out"/>
+      <arg name="samples" type="u" direction="out"/>
+    </method>
+    <!-- While a Measure waits, about 4 times a second, sent to its caller only
+         (a unicast signal): the Accuracy of its mean now (NaN before there is
+         one), the bound asked for, the samples in the mean, and whether the
+         part is at rest. -->
+    <signal name="MeasureProgress">
+      <arg name="accuracy" type="d"/>
+      <arg name="target" type="d"/>
+      <arg name="samples" type="u"/>
+      <arg name="stationary" type="b"/>
+    </signal>
   </interface>
 
   <!-- Privileged (root and group tilt): calibration on the bench or in a chamber.

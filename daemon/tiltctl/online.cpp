@@ -329,6 +329,7 @@ void add_online_commands(CLI::App &app, context &ctx)
 			run_online(ctx, [&] { cmd_watch(ctx, *opts, *count, *timeout); });
 		});
 	}
+	add_measure_command(app, ctx);
 	add_calibration_commands(app, ctx);
 }
 

@@ -25,5 +25,7 @@ void print_json(const nlohmann::json &v);
 
 // tiltctl cal ..., tiltctl export, tiltctl import (calibration_commands.cpp).
 void add_calibration_commands(CLI::App &app, context &ctx);
+// tiltctl measure (measure_command.cpp).
+void add_measure_command(CLI::App &app, context &ctx);
 
 } // namespace tiltctl

@@ -46,6 +46,20 @@ int method_get_snapshot(sd_bus_message *msg, void *userdata, sd_bus_error *error
 	});
 }
 
+// Measure(d accuracy_deg, u timeout_s): answered later, by measure_service.
+int method_measure(sd_bus_message *msg, void *userdata, sd_bus_error *error)
+{
+	return bus_guard(error, [&] {
+		double accuracy = 0.0;
+		std::uint32_t timeout = 0;
+		const int r = sd_bus_message_read(msg, "du", &accuracy, &timeout);
+		if (r < 0)
+			return r;
+		mgr(userdata).measures().start(msg, accuracy, timeout);
+		return 1;
+	});
+}
+
 const sd_bus_vtable *main_vtable()
 {
 	static const std::vector<sd_bus_vtable> table = [] {
@@ -53,11 +67,20 @@ const sd_bus_vtable *main_vtable()
 		const sd_bus_vtable snapshot =
 			SD_BUS_METHOD_WITH_ARGS("GetSnapshot", SD_BUS_NO_ARGS, SD_BUS_RESULT("a{sv}", snapshot),
 						method_get_snapshot, SD_BUS_VTABLE_UNPRIVILEGED);
+		const sd_bus_vtable measure = SD_BUS_METHOD_WITH_ARGS(
+			"Measure", SD_BUS_ARGS("d", accuracy_deg, "u", timeout_s),
+			SD_BUS_RESULT("d", pitch, "d", roll, "d", accuracy, "d", temperature, "u", samples),
+			method_measure, SD_BUS_VTABLE_UNPRIVILEGED);
+		const sd_bus_vtable measure_progress = SD_BUS_SIGNAL_WITH_ARGS(
+			"MeasureProgress",
+			SD_BUS_ARGS("d", accuracy, "d", target, "u", samples, "b", stationary), 0);
 		const sd_bus_vtable end = SD_BUS_VTABLE_END;
 		std::vector<sd_bus_vtable> v{start};
 		for (const auto &e : property_vtable(tilt1::main_interface))
 			v.push_back(e);
 		v.push_back(snapshot);
+		v.push_back(measure);
+		v.push_back(measure_progress);
 		v.push_back(end);
 		return v;
 	}();

@@ -107,6 +107,7 @@ manager::manager(startup s, backend_factory factory)
 	  calibration_(link_, {[this](const tilt::calibration &cal) {
 				       if (pipeline_)
 					       pipeline_->set_calibration(cal);
+				       measures_.set_calibration(cal);
 				       notify_status();
 			       },
 			       [this](const std::string &position, std::size_t done, std::size_t total) {
@@ -147,6 +148,9 @@ manager::manager(startup s, backend_factory factory)
 	}
 
 	bus_.emplace(startup_.bus, startup_.bus_address, e);
+	measures_.attach(e, {[this] { return pipeline_ ? &*pipeline_ : nullptr; },
+			     [this] { return link_.sample_rate(); }});
+	measures_.set_motion_limit(cfg_.capture_timeout);
 
 	sd_event_source *src = nullptr;
 	check(sd_event_add_defer(e, &src, on_emit_defer, this), "Failed to add the emitter");
@@ -258,6 +262,7 @@ void manager::sensor_stopped()
 {
 	sample_source_.reset();
 	calibration_.sensor_lost();
+	measures_.sensor_lost();
 	live_ = {};
 	policy_.reset();
 	mark(policy_.update(live_));
@@ -318,11 +323,13 @@ void manager::on_sample(const tilt::sample &s)
 {
 	pipeline_->push(s);
 	calibration_.push(s, now());
+	measures_.push(s);
 }
 
 void manager::after_batch(std::size_t n)
 {
 	calibration_.after_batch();
+	measures_.after_batch();
 	if (n == 0) {
 		changed();
 		return;
@@ -584,6 +591,7 @@ void manager::apply_settings(const settings &s)
 	policy_.set_deadbands({cfg_.deadband, 0.05, 0.05});
 	alarm_.set_thresholds(cfg_.alarm.angle, cfg_.alarm.hysteresis);
 	calibration_.configure(calibration_config());
+	measures_.set_motion_limit(cfg_.capture_timeout);
 	if (gpio_changed)
 		setup_gpio();
 }

@@ -18,6 +18,7 @@
 #include "config.hpp"
 #include "dummy_steering.hpp"
 #include "gpio.hpp"
+#include "measure.hpp"
 #include "property_values.hpp"
 #include "publish_policy.hpp"
 #include "sd_handles.hpp"
@@ -55,6 +56,7 @@ public:
 	// GetSnapshot's: everything live.
 	[[nodiscard]] property_values snapshot() const;
 	[[nodiscard]] calibration_service &calibration() { return calibration_; }
+	[[nodiscard]] measure_service &measures() { return measures_; }
 	// After a method changed state: announce what changed.
 	void changed();
 
@@ -97,6 +99,7 @@ private:
 
 	sensor_link link_;
 	calibration_service calibration_;
+	measure_service measures_; // Measure callers: after the bus, answered before it goes
 	std::optional<dummy_steering> steering_; // the dummy's steps= and temps=
 	std::optional<tilt::pipeline> pipeline_;
 

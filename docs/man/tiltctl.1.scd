@@ -70,6 +70,13 @@ each answer. A socket that never answers, a hung tiltd or an unreachable
 	A line for every PropertiesChanged, until interrupted, _N_ changes or _S_
 	seconds.
 
+*measure* *--accuracy* _DEG_ [*--timeout* _S_]
+	Wait for one reading whose Accuracy is at most _DEG_ (tiltd averages
+	longer while the part stays at rest) and print pitch, roll, accuracy,
+	temperature and the samples averaged; progress on stderr. Fails (exit 1)
+	when _DEG_ is below what the part can reach (the message says what it
+	can), when the part keeps moving, or after _S_ seconds (default 30).
+
 *cal flip* _AXES_ | *cal zero* | *cal six-position* | *cal temperature* [*--finish*]
 	Guided calibrations: tiltctl says how to turn the part, captures, and
 	commits what tiltd computed.

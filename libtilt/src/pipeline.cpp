@@ -126,7 +126,7 @@ std::array<g_force, 3> pipeline::mean_accel() const
 	return {g_force(a[0]), g_force(a[1]), g_force(a[2])};
 }
 
-reading pipeline::current_reading() const
+reading pipeline::current_reading(std::size_t noise_of_n) const
 {
 	reading r;
 	if (samples_ == 0)
@@ -175,7 +175,8 @@ reading pipeline::current_reading() const
 		r.accuracy = degrees(90.0);
 	} else {
 		const degrees worst(std::max(std::fabs(att.pitch.value()), std::fabs(att.roll.value())));
-		r.accuracy = estimate_accuracy(cal_, r.noise_rms, r.averaged, r.temperature, worst,
+		r.accuracy = estimate_accuracy(cal_, r.noise_rms, noise_of_n ? noise_of_n : r.averaged,
+					       r.temperature, worst,
 					       cfg_.accuracy)
 				     .accuracy;
 	}

@@ -69,7 +69,10 @@ public:
 	// The reading of the current mean; before any sample, a default reading with
 	// averaged == 0 and valid false. In block mode the last completed block (the partial block
 	// before the first one completes).
-	[[nodiscard]] reading current_reading() const;
+	// `noise_of_n` (0: the samples in the mean) is the count the Accuracy's noise
+	// term assumes: current_reading(max_average_n) is what averaging longer at
+	// rest could bring the Accuracy down to (tiltd's Measure).
+	[[nodiscard]] reading current_reading(std::size_t noise_of_n = 0) const;
 
 	// Swap the calibration (tiltd commits a new one). The mean restarts: samples
 	// corrected by the old calibration never mix with the new ones.
