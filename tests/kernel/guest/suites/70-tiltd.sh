@@ -272,6 +272,25 @@ iiod >"$WORK/iiod.log" 2>&1 &
 IIOD_PID=$!
 emul_attitude 10 0
 t0=$SECONDS
+
+# libiio's own tools over the network, as a remote user would run them: the
+# device and its channels listed, and samples that are the emulator's.
+if poll 30 iio_info -u ip:127.0.0.1; then
+	out=$(timeout -k 2 60 iio_info -u ip:127.0.0.1 2>&1)
+	check "iio_info over iiod lists adxc1501" grep -q 'adxc1501' <<<"$out"
+	check "iio_info over iiod lists accel_x, accel_z, temp" \
+		bash -c 'grep -q "accel_x" <<<"$1" && grep -q "accel_z" <<<"$1" && grep -q "temp" <<<"$1"' _ "$out"
+	# Static at 10° nose up, an ideal part: x = 16384 sin 10° = 2845, y = 0,
+	# z = 16384 cos 10° = 16135, 16-bit big-endian in the scan.
+	timeout -k 2 120 iio_readdev -u ip:127.0.0.1 -T 30000 -b 16 -s 64 adxc1501 \
+		accel_x accel_y accel_z >"$WORK/readdev.bin" 2>"$WORK/readdev.err"
+	check_eq "iio_readdev over iiod: exit status" 0 "$?"
+	check_eq "iio_readdev over iiod: 64 samples of 3 channels" 384 "$(stat -c %s "$WORK/readdev.bin")"
+	vals=$(od -An -v -t d2 --endian=big -w6 "$WORK/readdev.bin" | sort -u | tr -s ' ' | sed 's/^ //')
+	check_eq "iio_readdev over iiod: every sample is the emulator's (x y z)" "2845 0 16135" "$vals"
+else
+	not_ok "iio_info over iiod" "no answer from iiod: $(tail -n 2 "$WORK/iiod.log" | tr '\n' ' ')"
+fi
 start_tiltd iiod --uri=ip:127.0.0.1 --device=adxc1501
 if poll 45 state_is running; then
 	ok "tiltd runs over iiod ($((SECONDS - t0)) s to running)"
