@@ -5,6 +5,7 @@
 # never changes the exit status (wall-clock figures are not test assertions).
 #   scripts/bench.sh BUILD_DIR
 # Environment: TILT_BENCH_PARTS (Monte Carlo parts, default 1000),
+# TILT_BENCH_SERVICE_PARTS (service-life Monte Carlo parts of each kind, default 100),
 # TILT_BENCH_TILTD_SECONDS (tiltd measuring window, default 30).
 set -euo pipefail
 
@@ -22,7 +23,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-for b in bench_accuracy_mc bench_pipeline bench_pipeline_instructions; do
+for b in bench_accuracy_mc bench_service_life_mc bench_pipeline bench_pipeline_instructions; do
 	[ -x "$BIN/$b" ] || cmake --build "$BUILD" --target "$b" -j 2
 done
 
@@ -35,6 +36,10 @@ summary() {
 	[ -f "$work/mc.txt" ] || return 0
 	section "Summary"
 	sed -n '/^Summary (degrees)/,/^  the corner/p' "$work/mc.txt"
+	if [ -f "$work/service.txt" ]; then
+		printf '\nservice life (worst over pitch and roll)\n'
+		sed -n '/^  ADXC150/p' "$work/service.txt"
+	fi
 	printf '\n%-56s %10s %10s  %s\n' "performance" "measured" "target" "status"
 	local r
 	for r in "${summary_rows[@]}"; do
@@ -45,6 +50,9 @@ summary() {
 
 section "Accuracy Monte Carlo (tests/bench/accuracy_mc.cpp)"
 "$BIN/bench_accuracy_mc" --parts "${TILT_BENCH_PARTS:-1000}" | tee "$work/mc.txt"
+
+section "Service-life Monte Carlo: in-service offset tracking (tests/bench/service_life_mc.cpp)"
+"$BIN/bench_service_life_mc" --parts "${TILT_BENCH_SERVICE_PARTS:-100}" | tee "$work/service.txt"
 
 section "Pipeline timing (Google Benchmark, tests/bench/pipeline_bench.cpp)"
 "$BIN/bench_pipeline" --benchmark_min_time=0.5 2>&1 | grep -v 'Library was built as DEBUG'

@@ -6,6 +6,9 @@ find_package(benchmark REQUIRED)
 add_executable(bench_accuracy_mc accuracy_mc.cpp)
 target_link_libraries(bench_accuracy_mc PRIVATE tilt)
 
+add_executable(bench_service_life_mc service_life_mc.cpp)
+target_link_libraries(bench_service_life_mc PRIVATE tilt)
+
 add_executable(bench_pipeline pipeline_bench.cpp)
 target_link_libraries(bench_pipeline PRIVATE tilt benchmark::benchmark)
 

@@ -9,14 +9,17 @@
 // only, solved per temperature band by Gauss–Newton with robust weights:
 //
 //   r_i(o) = |m_i − o| − 1,   u_i = (m_i − o)/|m_i − o|,   J_i = −u_iᵀ
-//   δ = (Σ w_i u_i u_iᵀ + P₀⁻¹σ²)⁻¹ Σ w_i u_i r_i        (10 iterations, fixed)
+//   δ = (Σ w_i u_i u_iᵀ + λI)⁻¹ (Σ w_i u_i r_i − λo)       (10 iterations, fixed)
 //
 //   - gate: a period with | |m| − 1 | beyond `gate` (50 mg) is rejected before the
 //     fit (a bump or a push during the "stationary" period, a car being towed);
 //   - Huber weights with a scale from the median absolute residual, and periods
 //     beyond `trim` scales get weight 0 (trimmed): a few bad periods cannot move
 //     the estimate;
-//   - prior: o ~ 0 with σ₀ = limit / 3, which keeps the solve well posed;
+//   - prior: o ~ 0 with σ₀ = limit / 3. It sets the posterior uncertainty
+//     (Σ w u uᵀ / s² + I / σ₀²)⁻¹, s the robust scale; in the solve it pulls
+//     only at the scale's floor (λ = min_scale² / σ₀²), enough to keep the
+//     system well posed, never enough to fight the data;
 //   - observability, per axis: the orientation spread the axis saw (the
 //     information of the axis given the other axes, per period, as a
 //     sin²-angle) must reach `min_spread` and the posterior σ must be below
