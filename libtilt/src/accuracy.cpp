@@ -5,53 +5,203 @@
 #include <cmath>
 #include <vector>
 
+#include "tilt/budget.hpp"
+
 namespace tilt {
 
 namespace {
+
+const double sqrt3 = std::sqrt(3.0);
 
 double asin_clamped(double v)
 {
 	return std::asin(std::clamp(v, -1.0, 1.0));
 }
 
+// One term's half-width L (mg) as uniform: standard uncertainty L/√3.
+struct uniform_terms {
+	double var = 0.0;
+	double limit = 0.0;
+	milli_g add(double half_width)
+	{
+		const double h = std::fabs(half_width);
+		var += h * h / 3.0;
+		limit += h;
+		return milli_g(h / sqrt3);
+	}
+};
+
+// ∂(pitch, roll)/∂a_j (rad/g) at the corrected sensor-frame vector a. False where
+// the angles are not differentiable (free fall, pitch ±90°, a 2-axis z of 0).
+bool angle_jacobian(const accuracy_input &in, std::array<double, 3> &dpitch,
+		    std::array<double, 3> &droll)
+{
+	const auto &m = in.mount;
+	std::array<double, 3> v{};
+	for (std::size_t k = 0; k < 3; ++k)
+		for (std::size_t j = 0; j < 3; ++j)
+			v[k] += m[k][j] * in.accel[j].value();
+	const double q = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+	const double rho2 = v[1] * v[1] + v[2] * v[2];
+	if (q < 1e-6 || rho2 < 1e-12)
+		return false;
+	const double rho = std::sqrt(rho2);
+	// pitch = atan2(vx, ρ), roll = atan2(vy, vz), ρ = √(vy² + vz²).
+	const std::array<double, 3> dp_dv{rho / q, -v[0] * v[1] / (rho * q), -v[0] * v[2] / (rho * q)};
+	const std::array<double, 3> dr_dv{0.0, v[2] / rho2, -v[1] / rho2};
+	for (std::size_t j = 0; j < 3; ++j) {
+		dpitch[j] = 0.0;
+		droll[j] = 0.0;
+		for (std::size_t k = 0; k < 3; ++k) {
+			dpitch[j] += dp_dv[k] * m[k][j];
+			droll[j] += dr_dv[k] * m[k][j];
+		}
+	}
+	if (in.accel_axes < 3) {
+		// z = √(1 − x² − y²) moves with x and y: ∂z/∂x = −x/z.
+		const double z = in.accel[2].value();
+		if (z < 1e-6)
+			return false;
+		for (std::size_t j = 0; j < 2; ++j) {
+			const double dz = -in.accel[j].value() / z;
+			dpitch[j] += dpitch[2] * dz;
+			droll[j] += droll[2] * dz;
+		}
+		dpitch[2] = 0.0;
+		droll[2] = 0.0;
+	}
+	return true;
+}
+
 } // namespace
 
-milli_g offset_variation_at(const calibration &cal, celsius t, const accuracy_model &model)
+double temperature_drift_fraction(const calibration &cal, std::optional<celsius> t,
+				  const accuracy_model &model)
 {
-	const double total = model.offset_variation.value();
-	if (!cal.calibrated())
-		return milli_g(total);
-	const double temp_share = total * model.temperature_share;
-	const double other = total - temp_share;
+	if (!t)
+		return 1.0;
 	const double span = model.drift_distance.value() > 0.0 ? model.drift_distance.value() : 1.0;
-
+	const double tv = t->value();
+	// Uncalibrated: the datasheet specifies the initial offset at its reference.
+	// Calibrated without any temperature point: the calibration's temperature was
+	// never measured, so the distance from it is unknown.
+	if (!cal.calibrated())
+		return std::min(1.0, std::fabs(tv - model.spec_reference.value()) / span);
 	// No copy of the points: this runs with every reading (10 Hz in tiltd).
 	const std::vector<celsius> &points = cal.temperature_points;
-	const std::size_t count = points.empty() ? 1 : points.size();
-	auto point = [&](std::size_t i) {
-		return points.empty() ? cal.reference_temperature.value() : points[i].value();
-	};
-	double lo = point(0);
+	if (points.empty())
+		return 1.0;
+	double lo = points[0].value();
 	double hi = lo;
-	for (std::size_t i = 1; i < count; ++i) {
-		lo = std::min(lo, point(i));
-		hi = std::max(hi, point(i));
+	double nearest = std::fabs(tv - lo);
+	for (const auto &p : points) {
+		lo = std::min(lo, p.value());
+		hi = std::max(hi, p.value());
+		nearest = std::min(nearest, std::fabs(tv - p.value()));
 	}
-	const double tv = t.value();
+	if (!(cal.steps & step_temp_offset) || points.size() < 2)
+		return std::min(1.0, nearest / span);
+	const double outside = tv < lo ? lo - tv : (tv > hi ? tv - hi : 0.0);
+	double f = std::min(1.0, outside / span);
+	if (points.size() == 2)
+		f = std::max(model.two_point_fraction, f);
+	return f;
+}
 
-	double f;
-	if (!(cal.steps & step_temp_offset) || count < 2) {
-		double d = std::fabs(tv - point(0));
-		for (std::size_t i = 0; i < count; ++i)
-			d = std::min(d, std::fabs(tv - point(i)));
-		f = std::min(1.0, d / span);
-	} else {
-		const double outside = tv < lo ? lo - tv : (tv > hi ? tv - hi : 0.0);
-		f = std::min(1.0, outside / span);
-		if (count == 2)
-			f = std::max(model.two_point_fraction, f);
+std::array<accuracy_terms, 3> accuracy_terms_of(const calibration &cal, const accuracy_input &in,
+						const accuracy_model &model)
+{
+	// An unverified calibration is booked as none, each removed term with the
+	// variance of the difference of two parts (see the header).
+	const bool trusted = in.part_identified || !cal.calibrated();
+	const calibration none{};
+	const calibration &c = trusted ? cal : none;
+	const bool gain = (c.steps & (step_flip | step_six_position)) != 0;
+	const bool offset = (c.steps & (step_zero | step_flip | step_six_position)) != 0;
+	const bool linear = (c.steps & step_linearity) != 0;
+	const bool cross = (c.steps & step_six_position) != 0;
+	const double widen = trusted ? 1.0 : std::sqrt(2.0);
+
+	const double share = std::clamp(model.temperature_share, 0.0, 1.0);
+	const double variation = model.offset_variation.value();
+	const double f = temperature_drift_fraction(c, in.temperature, model);
+	const std::size_t n = in.averaged ? in.averaged : 1;
+
+	std::array<accuracy_terms, 3> out{};
+	const unsigned axes = std::min(in.accel_axes, 3u);
+	for (unsigned i = 0; i < axes; ++i) {
+		accuracy_terms &t = out[i];
+		uniform_terms u;
+		const double ai = std::fabs(in.accel[i].value());
+		t.sensitivity = u.add(gain ? 0.0 : widen * model.sensitivity * 1000.0 * ai);
+		t.initial_offset = u.add(offset ? 0.0 : widen * model.initial_offset.value());
+		t.nonlinearity = u.add(linear ? 0.0 : widen * model.nonlinearity.value());
+		double cross_var = 0.0;
+		if (!cross)
+			for (unsigned j = 0; j < 3; ++j)
+				if (j != i) {
+					const double h = widen * model.cross_axis * 1000.0 *
+							 std::fabs(in.accel[j].value());
+					cross_var += h * h / 3.0;
+					u.var += h * h / 3.0;
+					u.limit += h;
+				}
+		t.cross_axis = milli_g(std::sqrt(cross_var));
+		t.temperature_drift = u.add(widen * share * variation * f);
+
+		double gauss = 0.0;
+		if (in.offset_uncertainty[i]) {
+			t.other_offset = to_mg(g_force(std::fabs(in.offset_uncertainty[i]->value())));
+			gauss += t.other_offset.value() * t.other_offset.value();
+		} else {
+			t.other_offset = u.add((1.0 - share) * variation);
+		}
+		t.fit_residual = c.calibrated() ? cal.residual_rms : milli_g(0.0);
+		gauss += t.fit_residual.value() * t.fit_residual.value();
+
+		double sigma = in.noise_rms[i].value();
+		if (n < model.min_noise_samples)
+			sigma = std::max(sigma, model.noise_rms.value());
+		t.noise = milli_g(sigma / std::sqrt(static_cast<double>(n)));
+		gauss += t.noise.value() * t.noise.value();
+
+		t.gaussian = milli_g(std::sqrt(gauss));
+		t.uniform_limit = milli_g(u.limit);
+		t.combined = milli_g(std::sqrt(u.var + gauss));
 	}
-	return milli_g(other + temp_share * f);
+	return out;
+}
+
+accuracy_estimate estimate_accuracy(const calibration &cal, const accuracy_input &in,
+				    const accuracy_model &model)
+{
+	accuracy_estimate r;
+	r.axis = accuracy_terms_of(cal, in, model);
+	r.coverage_factor = k_sigma_for_probability(1.0 - model.coverage);
+	std::array<double, 3> dp{}, dr{};
+	if (!angle_jacobian(in, dp, dr)) {
+		r.pitch = r.roll = r.accuracy = degrees(90.0);
+		r.pitch_sigma = r.roll_sigma = degrees(90.0);
+		return r;
+	}
+	auto bound = [&](const std::array<double, 3> &d, degrees &sigma) {
+		double var = 0.0, gvar = 0.0, limit = 0.0;
+		for (std::size_t i = 0; i < 3; ++i) {
+			const double c = to_g(r.axis[i].combined).value();
+			const double g = to_g(r.axis[i].gaussian).value();
+			var += d[i] * d[i] * c * c;
+			gvar += d[i] * d[i] * g * g;
+			limit += std::fabs(d[i]) * to_g(r.axis[i].uniform_limit).value();
+		}
+		sigma = to_deg(radians(std::sqrt(var)));
+		const double k = r.coverage_factor;
+		const double b = std::min(k * std::sqrt(var), limit + k * std::sqrt(gvar));
+		return degrees(std::min(90.0, to_deg(radians(b)).value()));
+	};
+	r.pitch = bound(dp, r.pitch_sigma);
+	r.roll = bound(dr, r.roll_sigma);
+	r.accuracy = std::max(r.pitch, r.roll);
+	return r;
 }
 
 degrees angle_error(g_force e, degrees angle)
@@ -62,30 +212,6 @@ degrees angle_error(g_force e, degrees angle)
 	const double up = asin_clamped(s + ev) - th;
 	const double down = th - asin_clamped(s - ev);
 	return to_deg(radians(std::max(up, down)));
-}
-
-accuracy_estimate estimate_accuracy(const calibration &cal, milli_g noise_rms, std::size_t averaged,
-				    celsius t, degrees angle, const accuracy_model &model)
-{
-	const bool gain = (cal.steps & (step_flip | step_six_position)) != 0;
-	const bool offset = (cal.steps & (step_zero | step_flip | step_six_position)) != 0;
-	const bool linear = (cal.steps & step_linearity) != 0;
-
-	budget_inputs in;
-	in.sensitivity_error = gain ? milli_g(0.0) : model.sensitivity_error;
-	in.initial_offset = offset ? milli_g(0.0) : model.initial_offset;
-	// What the fit could not explain stays at every orientation: it is booked
-	// with the nonlinearity, the other systematic shape error.
-	in.nonlinearity = (linear ? milli_g(0.0) : model.nonlinearity) + cal.residual_rms;
-	in.offset_variation = offset_variation_at(cal, t, model);
-	in.noise_rms = noise_rms;
-	in.averaging = averaged ? averaged : 1;
-	in.k_sigma = model.k_sigma;
-
-	accuracy_estimate r;
-	r.budget = compute_budget(in);
-	r.accuracy = angle_error(to_g(r.budget.total), angle);
-	return r;
 }
 
 } // namespace tilt

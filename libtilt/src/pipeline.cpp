@@ -137,6 +137,7 @@ reading pipeline::current_reading(std::size_t noise_of_n) const
 	r.stationary = detector_.stationary();
 
 	double var = 0.0;
+	std::array<milli_g, 3> axis_noise{};
 	const unsigned n = std::min(axes_, 3u);
 	for (unsigned i = 0; i < n; ++i) {
 		double v;
@@ -152,6 +153,7 @@ reading pipeline::current_reading(std::size_t noise_of_n) const
 		double scale = 0.0;
 		for (unsigned j = 0; j < n; ++j)
 			scale += m[i][j] * m[i][j];
+		axis_noise[i] = to_mg(g_force(std::sqrt(v * scale)));
 		var = std::max(var, v * scale);
 	}
 	r.averaged = cfg_.mode == averaging_mode::block
@@ -174,11 +176,21 @@ reading pipeline::current_reading(std::size_t noise_of_n) const
 	if (saturated || att.saturated) {
 		r.accuracy = degrees(90.0);
 	} else {
-		const degrees worst(std::max(std::fabs(att.pitch.value()), std::fabs(att.roll.value())));
-		r.accuracy = estimate_accuracy(cal_, r.noise_rms, noise_of_n ? noise_of_n : r.averaged,
-					       r.temperature, worst,
-					       cfg_.accuracy)
-				     .accuracy;
+		accuracy_input in;
+		in.accel = a;
+		in.accel_axes = n;
+		in.mount = cfg_.mount;
+		in.noise_rms = axis_noise;
+		in.averaged = noise_of_n ? noise_of_n : r.averaged;
+		in.temperature = cfg_.temperature_measured ? std::optional(r.temperature) : std::nullopt;
+		in.part_identified = cfg_.part_identified;
+		// A tracked axis: the tracker's σ (its uncertainty is 3σ) replaces the
+		// spec's stress and ageing term.
+		const auto track = track_.at(r.temperature);
+		for (unsigned i = 0; i < n; ++i)
+			if (track[i].tracked)
+				in.offset_uncertainty[i] = to_g(track[i].uncertainty / 3.0);
+		r.accuracy = estimate_accuracy(cal_, in, cfg_.accuracy).accuracy;
 	}
 	// In-range samples keep every sum finite; this is the last line should a
 	// calibration or a future change still produce a NaN.

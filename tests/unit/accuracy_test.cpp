@@ -1,81 +1,291 @@
 // SPDX-License-Identifier: MIT
+// The live accuracy bound, term by term against values worked out by hand from
+// the model in accuracy.hpp (limits 3 %, 15 mg, 10 mg, 0.1 %, 50 mg of which 80 %
+// temperature; a uniform limit L has standard uncertainty L/√3; k = 2.5758 for 99 %).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "tilt/accuracy.hpp"
 
 using namespace tilt;
 
 namespace {
-calibration flip_with_temperature(std::initializer_list<double> points)
+
+constexpr double k99 = 2.5758293035489004; // Φ⁻¹(0.995)
+constexpr double rad_to_deg = 180.0 / std::numbers::pi;
+const double sqrt3 = std::sqrt(3.0);
+
+calibration flip_at(std::initializer_list<double> points, bool compensated = true)
 {
 	calibration c;
-	c.steps = step_flip | step_temp_offset;
+	c.steps = step_flip | (compensated && points.size() > 1 ? step_temp_offset : 0u);
 	c.reference_temperature = celsius(25);
 	for (double p : points)
 		c.temperature_points.push_back(celsius(p));
 	return c;
 }
+
+accuracy_input level(double noise_mg, std::size_t n, double temp = 25.0)
+{
+	accuracy_input in;
+	in.accel = {g_force(0.0), g_force(0.0), g_force(1.0)};
+	in.noise_rms = {milli_g(noise_mg), milli_g(noise_mg), milli_g(noise_mg)};
+	in.averaged = n;
+	in.temperature = celsius(temp);
+	return in;
+}
+
+accuracy_input pitched(double deg, double noise_mg, std::size_t n)
+{
+	accuracy_input in = level(noise_mg, n);
+	const double r = deg / rad_to_deg;
+	in.accel = {g_force(std::sin(r)), g_force(0.0), g_force(std::cos(r))};
+	return in;
+}
+
 } // namespace
 
-TEST(Accuracy, UncalibratedIsTable1Before)
+TEST(Accuracy, CoverageFactorIs99PercentGaussian)
 {
-	const auto e = estimate_accuracy(calibration{}, milli_g(4), 1, celsius(25), degrees(0));
-	EXPECT_NEAR(e.budget.total.value(), 129.0, 1e-9);
-	EXPECT_NEAR(e.accuracy.value(), 7.41, 0.01);
+	const auto e = estimate_accuracy(calibration{}, level(4, 1));
+	EXPECT_NEAR(e.coverage_factor, k99, 1e-12);
+	accuracy_model m95;
+	m95.coverage = 0.95;
+	EXPECT_NEAR(estimate_accuracy(calibration{}, level(4, 1), m95).coverage_factor, 1.959964, 1e-6);
 }
 
-TEST(Accuracy, FlipAndThreePointCompensationIsTable1After)
+TEST(Accuracy, UncalibratedLevelTermByTerm)
 {
-	const auto cal = flip_with_temperature({-40, 25, 85});
-	const auto e = estimate_accuracy(cal, milli_g(4), 100, celsius(25), degrees(0));
-	EXPECT_NEAR(e.budget.total.value(), 22.4, 1e-9);
-	EXPECT_NEAR(e.accuracy.value(), 1.28, 0.005);
-	// Linearity removes the 10 mg; residual_rms takes its place.
-	auto lin = cal;
+	// Level, 25 °C, one sample (too few to measure noise: the specified 4 mg).
+	// x: sensitivity 3 % of 0 g = 0; initial offset 15/√3; nonlinearity 10/√3;
+	// cross-axis 0.1 % of z's 1 g = 1 mg → 1/√3; temperature drift 0 (at the
+	// datasheet's 25 °C); stress/ageing 10/√3; noise 4/√1.
+	// Variance 225/3 + 100/3 + 1/3 + 100/3 + 16 = 142 + 16 = 158 mg².
+	const auto e = estimate_accuracy(calibration{}, level(0, 1));
+	const auto &x = e.axis[0];
+	EXPECT_NEAR(x.sensitivity.value(), 0.0, 1e-12);
+	EXPECT_NEAR(x.initial_offset.value(), 15.0 / sqrt3, 1e-12);
+	EXPECT_NEAR(x.nonlinearity.value(), 10.0 / sqrt3, 1e-12);
+	EXPECT_NEAR(x.cross_axis.value(), 1.0 / sqrt3, 1e-12);
+	EXPECT_NEAR(x.temperature_drift.value(), 0.0, 1e-12);
+	EXPECT_NEAR(x.other_offset.value(), 10.0 / sqrt3, 1e-12);
+	EXPECT_NEAR(x.fit_residual.value(), 0.0, 1e-12);
+	EXPECT_NEAR(x.noise.value(), 4.0, 1e-12);
+	EXPECT_NEAR(x.combined.value(), std::sqrt(158.0), 1e-9);
+	EXPECT_NEAR(x.uniform_limit.value(), 36.0, 1e-9); // 15 + 10 + 1 + 10
+	// z reads 1 g: its sensitivity term is 30 mg wide, 30/√3.
+	EXPECT_NEAR(e.axis[2].sensitivity.value(), 30.0 / sqrt3, 1e-12);
+	// At level pitch moves with x alone (∂θ/∂x = 1 rad/g): σ = √158 mg = 12.570 mrad,
+	// bound 2.5758 × 12.570 = 32.378 mrad = 1.8551° (the cap, 36 + 2.5758·4 = 46.3 mg,
+	// is not reached). Roll is the same through y.
+	EXPECT_NEAR(e.pitch_sigma.value(), std::sqrt(158.0) / 1000.0 * rad_to_deg, 1e-9);
+	EXPECT_NEAR(e.pitch.value(), 1.855104, 1e-5);
+	EXPECT_NEAR(e.roll.value(), 1.855104, 1e-5);
+	EXPECT_NEAR(e.accuracy.value(), 1.855104, 1e-5);
+	// Table 1's worst-case sum for the same reading: 15 + 10 + 10 + 24 = 59 mg, 3.4°.
+	EXPECT_LT(e.accuracy.value(), 3.3);
+}
+
+TEST(Accuracy, ArticleCalibrationAtAmbient)
+{
+	// Flip + three-point offset compensation, 100 samples of 4 mg, 25 °C, level:
+	// nonlinearity 10/√3, cross-axis 1/√3, drift 0 (inside the span), stress/ageing
+	// 10/√3, noise 4/√100 = 0.4. Variance 201/3 + 0.16 = 67.16 mg², σ = 8.1951 mg;
+	// 2.5758 × 8.1951 = 21.109 mg → 1.2095° (Table 1's sum: 22.4 mg, 1.28°).
+	const auto e = estimate_accuracy(flip_at({-40, 25, 85}), level(4, 100));
+	EXPECT_NEAR(e.axis[0].initial_offset.value(), 0.0, 1e-12);
+	EXPECT_NEAR(e.axis[2].sensitivity.value(), 0.0, 1e-12);
+	EXPECT_NEAR(e.axis[0].noise.value(), 0.4, 1e-12);
+	EXPECT_NEAR(e.axis[0].combined.value(), std::sqrt(67.16), 1e-9);
+	EXPECT_NEAR(e.accuracy.value(), 1.209470, 1e-5);
+	// Linearity removes the 10 mg; the fit's residual (0.5 mg rms) takes its place:
+	// variance 101/3 + 0.16 + 0.25.
+	auto lin = flip_at({-40, 25, 85});
 	lin.steps |= step_linearity;
 	lin.residual_rms = milli_g(0.5);
-	EXPECT_NEAR(estimate_accuracy(lin, milli_g(4), 100, celsius(25), degrees(0)).budget.total.value(),
-		    12.9, 1e-9);
+	const auto l = estimate_accuracy(lin, level(4, 100));
+	EXPECT_NEAR(l.axis[0].nonlinearity.value(), 0.0, 1e-12);
+	EXPECT_NEAR(l.axis[0].fit_residual.value(), 0.5, 1e-12);
+	EXPECT_NEAR(l.axis[0].combined.value(), std::sqrt(101.0 / 3.0 + 0.41), 1e-9);
+	EXPECT_NEAR(l.axis[0].gaussian.value(), std::sqrt(0.41), 1e-9);
 }
 
-TEST(Accuracy, OffsetDriftGrowsWithDistanceFromTheCalibrationPoints)
+TEST(Accuracy, TemperatureDriftFraction)
 {
-	calibration one;
-	one.steps = step_flip;
-	one.temperature_points = {celsius(25)};
-	// 10 + 40 · d / 80
-	EXPECT_NEAR(offset_variation_at(one, celsius(25)).value(), 10.0, 1e-12);
-	EXPECT_NEAR(offset_variation_at(one, celsius(65)).value(), 30.0, 1e-12);
-	EXPECT_NEAR(offset_variation_at(one, celsius(-15)).value(), 30.0, 1e-12);
-	EXPECT_NEAR(offset_variation_at(one, celsius(125)).value(), 50.0, 1e-12);
-
-	const auto three = flip_with_temperature({-40, 25, 85});
-	EXPECT_NEAR(offset_variation_at(three, celsius(60)).value(), 10.0, 1e-12);
-	EXPECT_NEAR(offset_variation_at(three, celsius(105)).value(), 20.0, 1e-12);
-
-	const auto two = flip_with_temperature({25, 85});
-	EXPECT_NEAR(offset_variation_at(two, celsius(50)).value(), 20.0, 1e-12);
-	EXPECT_NEAR(offset_variation_at(two, celsius(-55)).value(), 50.0, 1e-12);
-
-	EXPECT_NEAR(offset_variation_at(calibration{}, celsius(25)).value(), 50.0, 1e-12);
-	const auto hot = estimate_accuracy(one, milli_g(4), 100, celsius(85), degrees(0));
-	const auto amb = estimate_accuracy(one, milli_g(4), 100, celsius(25), degrees(0));
-	EXPECT_GT(hot.accuracy.value(), amb.accuracy.value());
+	// One point at 25 °C, no compensation: d / 80, at most 1.
+	const auto one = flip_at({25});
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(one, celsius(25)), 0.0);
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(one, celsius(65)), 0.5);
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(one, celsius(-15)), 0.5);
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(one, celsius(125)), 1.0);
+	// Three points: 0 inside the span, (105 − 85) / 80 = 0.25 beyond it.
+	const auto three = flip_at({-40, 25, 85});
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(three, celsius(60)), 0.0);
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(three, celsius(105)), 0.25);
+	// Two points: a line leaves at least a quarter.
+	const auto two = flip_at({25, 85});
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(two, celsius(50)), 0.25);
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(two, celsius(-55)), 1.0);
+	// Uncalibrated: from the datasheet's 25 °C.
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(calibration{}, celsius(25)), 0.0);
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(calibration{}, celsius(-15)), 0.5);
+	// The drift term: flip at 25 °C read at 65 °C, f = 0.5 of 40 mg → 20 mg wide, 20/√3.
+	auto hot = level(4, 100, 65);
+	EXPECT_NEAR(estimate_accuracy(one, hot).axis[0].temperature_drift.value(), 20.0 / sqrt3, 1e-12);
 }
 
-TEST(Accuracy, NoiseAndAveraging)
+TEST(Accuracy, UnknownTemperatureGetsTheFullDrift)
 {
-	const auto cal = flip_with_temperature({-40, 25, 85});
-	const auto a1 = estimate_accuracy(cal, milli_g(4), 1, celsius(25), degrees(0));
-	const auto a100 = estimate_accuracy(cal, milli_g(4), 100, celsius(25), degrees(0));
-	EXPECT_NEAR(a1.budget.noise.value(), 24.0, 1e-12);
-	EXPECT_NEAR(a100.budget.noise.value(), 2.4, 1e-12);
-	accuracy_model k3;
-	k3.k_sigma = 3;
-	EXPECT_NEAR(estimate_accuracy(cal, milli_g(4), 1, celsius(25), degrees(0), k3).budget.noise.value(),
-		    12.0, 1e-12);
+	// A reading without temperature (a capture without temp_c): f = 1 whatever the
+	// calibration's points.
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(flip_at({-40, 25, 85}), std::nullopt), 1.0);
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(calibration{}, std::nullopt), 1.0);
+	// A calibration made from captures without temp_c has no temperature point: its
+	// temperature was never measured, so even a reading at 25 °C is at an unknown
+	// distance from it — no 25 °C nobody measured.
+	calibration blind = flip_at({});
+	EXPECT_DOUBLE_EQ(temperature_drift_fraction(blind, celsius(25)), 1.0);
+	const auto b = estimate_accuracy(blind, level(4, 100));
+	EXPECT_NEAR(b.axis[0].temperature_drift.value(), 40.0 / sqrt3, 1e-12);
+	EXPECT_GT(b.accuracy.value(), estimate_accuracy(flip_at({25}), level(4, 100)).accuracy.value());
+	auto in = level(4, 100);
+	in.temperature = std::nullopt;
+	EXPECT_NEAR(estimate_accuracy(flip_at({25}), in).axis[1].temperature_drift.value(),
+		    40.0 / sqrt3, 1e-12);
+}
+
+TEST(Accuracy, CappedByTheArithmeticBoundWhenOneUniformTermDominates)
+{
+	// Flip without any temperature point, noise-free: x has nonlinearity 10, cross
+	// 1, drift 40, stress/ageing 10 mg, all uniform. k·σ = 2.5758·√(1801/3) =
+	// 63.1 mg exceeds their sum 61 mg, which bounds the error with certainty: the
+	// bound is 61 mrad = 3.4950°.
+	const auto e = estimate_accuracy(flip_at({}), level(0, 1000));
+	EXPECT_NEAR(e.axis[0].combined.value(), std::sqrt(1801.0 / 3.0), 1e-9);
+	EXPECT_NEAR(e.pitch.value(), 61.0 / 1000.0 * rad_to_deg, 1e-9);
+}
+
+TEST(Accuracy, MoreSamplesShrinkTheNoiseTerm)
+{
+	const auto cal = flip_at({-40, 25, 85});
+	EXPECT_NEAR(estimate_accuracy(cal, level(4, 100)).axis[0].noise.value(), 0.4, 1e-12);
+	EXPECT_NEAR(estimate_accuracy(cal, level(4, 400)).axis[0].noise.value(), 0.2, 1e-12);
+	// Fewer than 10 samples cannot measure the noise: the specified 4 mg, 4/√5.
+	EXPECT_NEAR(estimate_accuracy(cal, level(2, 5)).axis[0].noise.value(), 4.0 / std::sqrt(5.0),
+		    1e-12);
+	// From 10 on the measured value: 2/√10.
+	EXPECT_NEAR(estimate_accuracy(cal, level(2, 10)).axis[0].noise.value(), 2.0 / std::sqrt(10.0),
+		    1e-12);
+	double last = 1e9;
+	for (std::size_t n : {10u, 30u, 100u, 1000u, 10000u}) {
+		const double a = estimate_accuracy(cal, level(4, n)).accuracy.value();
+		EXPECT_LT(a, last) << n;
+		last = a;
+	}
+}
+
+TEST(Accuracy, FartherFromTheCalibrationTemperatureIsLarger)
+{
+	const auto one = flip_at({25});
+	double last = 0.0;
+	for (double t : {25.0, 40.0, 65.0, 85.0, 105.0}) {
+		const double a = estimate_accuracy(one, level(4, 100, t)).accuracy.value();
+		EXPECT_GT(a, last) << t;
+		last = a;
+	}
+	// Inside a three-point span it stays flat, and grows beyond it.
+	const auto three = flip_at({-40, 25, 85});
+	const double in1 = estimate_accuracy(three, level(4, 100, 0)).accuracy.value();
+	const double in2 = estimate_accuracy(three, level(4, 100, 60)).accuracy.value();
+	EXPECT_DOUBLE_EQ(in1, in2);
+	EXPECT_GT(estimate_accuracy(three, level(4, 100, 105)).accuracy.value(), in2);
+}
+
+TEST(Accuracy, GeometryAtThirtyDegreesPitch)
+{
+	// Flip at 25 °C, read at 25 °C, noise-free; pitch 30°: a = (0.5, 0, 0.866).
+	// x: nonlinearity 100/3, cross 0.866² / 3 = 0.25, ageing 100/3 → 66.917 mg²;
+	// y: 100/3 + (0.5² + 0.866²)/3 + 100/3 = 67 mg²;
+	// z: 100/3 + 0.5²/3 + 100/3 = 66.75 mg².
+	// pitch = atan2(x, √(y² + z²)): ∂θ/∂x = cos 30°, ∂θ/∂z = −sin 30°:
+	//   σ² = 0.75·66.917 + 0.25·66.75 = 66.875 mg²;
+	// roll = atan2(y, z): ∂φ/∂y = z/(y² + z²) = 1/cos 30°: σ² = 67/0.75 = 89.333 mg²,
+	// bound 2.5758 × 9.4516 = 24.346 mrad = 1.3949° (cap 24.67 not reached).
+	const auto e = estimate_accuracy(flip_at({25}), pitched(30, 0, 1000));
+	EXPECT_NEAR(e.pitch_sigma.value(), std::sqrt(66.875) / 1000.0 * rad_to_deg, 1e-7);
+	EXPECT_NEAR(e.roll_sigma.value(), std::sqrt(67.0 / 0.75) / 1000.0 * rad_to_deg, 1e-7);
+	EXPECT_NEAR(e.roll.value(), 1.394911, 1e-5);
+	EXPECT_NEAR(e.accuracy.value(), e.roll.value(), 1e-12);
+	// Uncalibrated the sensitivity grows with the reading: 3 % of 0.5 g on x.
+	EXPECT_NEAR(estimate_accuracy(calibration{}, pitched(30, 0, 1000)).axis[0].sensitivity.value(),
+		    15.0 / sqrt3, 1e-9);
+	// A 2-axis part: z = √(1 − x² − y²) follows x, so pitch = asin(x) and
+	// ∂θ/∂x = 1/cos 30°: σ = √66.917 / 0.866 mg (z carries no uncertainty of its own).
+	auto two = pitched(30, 0, 1000);
+	two.accel_axes = 2;
+	const auto t = estimate_accuracy(flip_at({25}), two);
+	const double ux2 = 100.0 / 3.0 + 0.75 / 3.0 + 100.0 / 3.0;
+	EXPECT_NEAR(t.pitch_sigma.value(), std::sqrt(ux2) / std::cos(30.0 / rad_to_deg) / 1000.0 * rad_to_deg,
+		    1e-7);
+	EXPECT_NEAR(t.axis[2].combined.value(), 0.0, 1e-12);
+}
+
+TEST(Accuracy, MountMatrixTurnsTheAxes)
+{
+	// Mounted with sensor x along vehicle y: the sensor's x uncertainty becomes
+	// the roll's. Give x alone a larger (tracked) offset uncertainty of 20 mg.
+	accuracy_input in = level(0, 1000);
+	in.mount = {{{0.0, 1.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 0.0, 1.0}}};
+	in.offset_uncertainty[0] = g_force(0.020);
+	const auto e = estimate_accuracy(flip_at({25}), in);
+	EXPECT_GT(e.roll_sigma.value(), e.pitch_sigma.value());
+	// y (now pitch): 10/√3, cross 1/√3, ageing 10/√3 → 201/3 mg²;
+	// x (now roll): 10/√3, cross 1/√3, tracked 20 → 101/3 + 400 mg².
+	EXPECT_NEAR(e.pitch_sigma.value(), std::sqrt(201.0 / 3.0) / 1000.0 * rad_to_deg, 1e-9);
+	EXPECT_NEAR(e.roll_sigma.value(), std::sqrt(101.0 / 3.0 + 400.0) / 1000.0 * rad_to_deg, 1e-9);
+}
+
+TEST(Accuracy, TrackedOffsetReplacesStressAndAgeing)
+{
+	accuracy_input in = level(4, 100);
+	in.offset_uncertainty[0] = g_force(0.002);
+	const auto e = estimate_accuracy(flip_at({-40, 25, 85}), in);
+	EXPECT_NEAR(e.axis[0].other_offset.value(), 2.0, 1e-12);
+	EXPECT_NEAR(e.axis[1].other_offset.value(), 10.0 / sqrt3, 1e-12); // y not tracked
+	// x: 10/√3, 1/√3 uniform; 2 mg and 0.4 mg Gaussian.
+	EXPECT_NEAR(e.axis[0].combined.value(), std::sqrt(101.0 / 3.0 + 4.0 + 0.16), 1e-9);
+	EXPECT_NEAR(e.axis[0].gaussian.value(), std::sqrt(4.16), 1e-9);
+	EXPECT_NEAR(e.axis[0].uniform_limit.value(), 11.0, 1e-9);
+}
+
+TEST(Accuracy, UnidentifiedPartDoesNotTrustItsCalibration)
+{
+	// The calibration might be another part's: each term it would remove has
+	// the variance of the difference of two parts, 2·L²/3: 15·√2/√3 for the
+	// offset, 30·√2/√3 for z's gain at 1 g. Stress and ageing stay 10/√3.
+	accuracy_input in = level(4, 100);
+	in.part_identified = false;
+	const auto e = estimate_accuracy(flip_at({-40, 25, 85}), in);
+	EXPECT_NEAR(e.axis[0].initial_offset.value(), 15.0 * std::sqrt(2.0) / sqrt3, 1e-12);
+	EXPECT_NEAR(e.axis[2].sensitivity.value(), 30.0 * std::sqrt(2.0) / sqrt3, 1e-12);
+	EXPECT_NEAR(e.axis[0].other_offset.value(), 10.0 / sqrt3, 1e-12);
+	EXPECT_GT(e.accuracy.value(), estimate_accuracy(calibration{}, level(4, 100)).accuracy.value());
+	// Uncalibrated, identity changes nothing: there is no correction to distrust.
+	auto u = level(4, 100);
+	u.part_identified = false;
+	EXPECT_DOUBLE_EQ(estimate_accuracy(calibration{}, u).accuracy.value(),
+			 estimate_accuracy(calibration{}, level(4, 100)).accuracy.value());
+}
+
+TEST(Accuracy, SaturatedGeometryIsNinetyDegrees)
+{
+	accuracy_input in = level(4, 100);
+	in.accel = {g_force(1.0), g_force(0.0), g_force(0.0)}; // pitch 90°: roll undefined
+	EXPECT_EQ(estimate_accuracy(calibration{}, in).accuracy.value(), 90.0);
+	in.accel = {g_force(0.0), g_force(0.0), g_force(0.0)}; // free fall
+	EXPECT_EQ(estimate_accuracy(calibration{}, in).accuracy.value(), 90.0);
 }
 
 TEST(Accuracy, SlopeOfAsinAtTheCurrentAngle)
@@ -92,7 +302,4 @@ TEST(Accuracy, SlopeOfAsinAtTheCurrentAngle)
 	const auto top = angle_error(g_force(0.1), degrees(89));
 	EXPECT_GT(top.value(), 20.0);
 	EXPECT_LE(top.value(), 90.0);
-	const auto cal = flip_with_temperature({-40, 25, 85});
-	EXPECT_GT(estimate_accuracy(cal, milli_g(4), 100, celsius(25), degrees(30)).accuracy.value(),
-		  estimate_accuracy(cal, milli_g(4), 100, celsius(25), degrees(0)).accuracy.value());
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "tilt/calibrate.hpp"
 #include "tilt/error.hpp"
 #include "tilt/mount.hpp"
+#include "tilt/offset_tracker.hpp"
 #include "tilt/pipeline.hpp"
 
 using namespace tilt;
@@ -111,8 +113,14 @@ TEST(Pipeline, EndToEndCalibratedAnglesAndAccuracy)
 		EXPECT_GT(std::fabs(u.pitch.value() - 8.0) + std::fabs(u.roll.value() + 4.0), 0.3);
 		EXPECT_GT(r.accuracy.value(), std::fabs(r.pitch.value() - 8.0));
 		EXPECT_LT(r.accuracy.value(), 1.0);
-		// Table 1 "before" terms with the noise of a 100-sample mean: 107 mg at 8°.
-		EXPECT_GT(u.accuracy.value(), 6.0);
+		// Uncalibrated the spec limits alone (accuracy.hpp): at 25 °C about
+		// 2.576 · √(142 + 6 + 0.16) mg ≈ 31 mg ≈ 1.8° (offset 15, nonlinearity 10,
+		// ageing 10, cross 1 mg uniform; 3 % of the 0.14 g on x; noise 0.4 mg),
+		// more away from 25 °C where the temperature drift adds.
+		EXPECT_GT(u.accuracy.value(), std::max(std::fabs(u.pitch.value() - 8.0),
+						       std::fabs(u.roll.value() + 4.0)));
+		EXPECT_GT(u.accuracy.value(), temp == 25.0 ? 1.6 : 2.2) << temp;
+		EXPECT_LT(u.accuracy.value(), temp == 25.0 ? 2.0 : 3.0) << temp;
 	}
 }
 
@@ -307,4 +315,40 @@ TEST(Pipeline, AveragingBeyondItsBoundIsRefused)
 	EXPECT_NO_THROW(pipeline{cfg});
 	cfg.average_n = max_average_n + 1;
 	EXPECT_THROW(pipeline{cfg}, error);
+}
+
+TEST(Pipeline, TrackedOffsetUncertaintyReplacesTheAgeingTermInAccuracy)
+{
+	// A flip calibration at 25 °C and a noise-free level part: x and y each carry
+	// nonlinearity 10 mg and cross-axis 1 mg (uniform) and, untracked, 10 mg of
+	// stress and ageing. Tracked with a 3 mg (3σ) uncertainty, σ = 1 mg replaces
+	// the 10 mg: k·σ = 2.5758·√(101/3 + 1) = 15.17 mg exceeds the arithmetic
+	// 10 + 1 + 2.5758·1 = 13.576 mg, the bound: 13.576 mrad = 0.7778°.
+	calibration cal;
+	cal.steps = step_flip;
+	cal.temperature_points = {celsius(25)};
+	pipeline_config cfg;
+	cfg.average_n = 100;
+	pipeline p(cfg, cal);
+	auto feed = [&p] {
+		for (int i = 0; i < 100; ++i) {
+			sample s;
+			s.time = std::chrono::milliseconds(i);
+			s.accel = {g_force(0.0), g_force(0.0), g_force(1.0)};
+			s.temperature = celsius(25);
+			p.push(s);
+		}
+		return p.current_reading().accuracy.value();
+	};
+	const double untracked = feed();
+	band_estimate band;
+	band.low = celsius(20);
+	band.high = celsius(30);
+	for (unsigned i = 0; i < 2; ++i)
+		band.axis[i] = {g_force(0.0), milli_g(3.0), true};
+	p.set_offset_correction(offset_correction({band}, milli_g(10.0), 0.2));
+	const double tracked = feed();
+	EXPECT_NEAR(tracked, 13.5758293 / 1000.0 * 180.0 / std::numbers::pi, 1e-6);
+	// Untracked: √(201/3) mg · 2.5758 = 21.08 mg (cap 21 + 0 = 21 mg): 1.2032°.
+	EXPECT_NEAR(untracked, 21.0 / 1000.0 * 180.0 / std::numbers::pi, 1e-6);
 }

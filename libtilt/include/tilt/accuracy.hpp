@@ -1,65 +1,138 @@
 // SPDX-License-Identifier: MIT
-// The live accuracy estimate of a running measurement (± degrees, worst case):
-// the Table 1 budget with each term set from what the calibration did, the noise
-// measured now, the distance of the temperature from the calibration points and
-// the current angle.
+// The live accuracy of one reading: a 99 % coverage bound (± degrees) on each of
+// pitch and roll, built from what is known for this reading, not the sum of every
+// worst case.
 //
-// Model (all terms in mg, summed worst case like Table 1):
-//   sensitivity   30 uncalibrated or zero only; 0 after flip or six-position
-//   initial offset 15 uncalibrated; 0 after zero, flip or six-position
-//   nonlinearity  10 (the article's figure over ±500 mg); 0 after linearity
-//   fit residual  residual_rms of the calibration: what the fit left unexplained
-//   offset variation: uncalibrated 50. Calibrated: 10 (stress, ageing: the 20 %
-//                 not due to temperature) + 40 · f, where f is
-//                   no temperature compensation: min(1, d / drift_distance),
-//                     d = distance to the nearest calibration temperature;
-//                   compensation from 2 points: max(0.25, outside) — a line
-//                     leaves the parabola's curvature (taken as a quarter);
-//                   from 3 or more: outside = min(1, d_out / drift_distance),
-//                     d_out = distance outside the span of the points (0 inside).
-//                 drift_distance defaults to 80 °C, the largest distance from
-//                 25 °C inside the −40…105 °C range: at that distance the whole
-//                 datasheet drift is assumed.
-//   noise         k · σ / √n with σ the per-sample rms measured now
-// With Table 1's noise (4 mg, n = 1 before, 100 after) this reproduces its
-// 129 mg and 22.4 mg. The total E (g) becomes an angle at the current angle θ
-// as the larger of asin(sin θ + E) − θ and θ − asin(sin θ − E): asin(E) at level,
-// ≈ E / cos θ for small E (the slope of asin).
+// Method (the GUM's: standard uncertainties combined in quadrature, then a
+// coverage factor). Per accelerometer axis i, with a the corrected mean (g):
+//   sensitivity    uniform ±s·|a_i| (s = 3 %) without a gain calibration (flip,
+//                  six-position); 0 with one
+//   initial offset uniform ±15 mg without an offset calibration (zero, flip,
+//                  six-position); 0 with one
+//   nonlinearity   uniform ±10 mg; 0 after the linearity fit
+//   cross-axis     uniform ±c·|a_j| for each other axis j (c = 0.1 %, the part
+//                  model's misalignment, not in Table 1); 0 after six-position
+//   temperature    uniform ±(share · V)·f: the 80 % of the offset variation V = 50 mg
+//     drift        that temperature causes, f the fraction for this temperature:
+//                    no compensation: min(1, d / drift_distance), d the distance to
+//                      the nearest calibration temperature (uncalibrated: to the
+//                      datasheet's 25 °C, where the initial offset is specified);
+//                    compensation from 2 points: max(0.25, outside / drift_distance)
+//                      (a line leaves the parabola's curvature);
+//                    from 3 or more: min(1, outside / drift_distance), outside the
+//                      distance beyond the span of the points (0 inside);
+//                    temperature unknown (the reading's, or a calibration made
+//                      without any temp_c): 1, the full drift over the range.
+//   other offset   uniform ±(1 − share)·V (stress, ageing: 10 mg), or, when the
+//                  in-service offset tracker follows the axis, its standard
+//                  uncertainty instead
+//   fit residual   the calibration's residual_rms (already an rms: a standard
+//                  uncertainty, Gaussian)
+//   noise          σ_i / √n, σ_i the per-sample rms measured now (the part's
+//                  specified noise when fewer than min_noise_samples are averaged,
+//                  too few to measure it), Gaussian
+// A spec limit ±L with nothing known inside it is a uniform distribution: its
+// standard uncertainty is L / √3. Terms are independent, within an axis and
+// between axes. A calibration that cannot be verified to be this part's (the part
+// is not identified) removes nothing: each term it would remove keeps its spec
+// limit, doubled in variance — the correction may be another part's, and the
+// difference of two parts' errors has variance 2·L²/3.
+//
+// Geometry. The per-axis uncertainties go to pitch and roll through the Jacobian of
+// the inclination the pipeline computes (mount matrix; a 2-axis part's z from
+// √(1 − x² − y²)): σ_θ² = Σ_i (∂θ/∂a_i)² u_i². The bound is k·σ_θ with
+// k = Φ⁻¹(1 − (1 − coverage)/2) = 2.576 for 99 %, the combination taken as Gaussian
+// (the central limit of several terms). It is never above the arithmetic bound
+// Σ_i |∂θ/∂a_i|·L_i + k·σ_gauss (every uniform term at its limit, the Gaussian ones
+// at k σ), which covers at least 99 % whatever the shape: that cap matters when
+// one uniform term dominates, where k·L/√3 = 1.49 L would exceed the limit L.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <optional>
 
-#include "tilt/budget.hpp"
 #include "tilt/calibration.hpp"
 #include "tilt/units.hpp"
 
 namespace tilt {
 
 struct accuracy_model {
-	milli_g sensitivity_error{30.0};
-	milli_g initial_offset{15.0};
-	milli_g nonlinearity{10.0};
-	milli_g offset_variation{50.0};
-	double temperature_share = 0.8; // of offset_variation
+	double sensitivity = 0.03;       // gain error limit, fraction of the reading
+	milli_g initial_offset{15.0};    // at spec_reference
+	milli_g nonlinearity{10.0};      // over ±500 mg
+	double cross_axis = 0.001;       // coupling of each other axis, fraction
+	milli_g offset_variation{50.0};  // temperature, stress and ageing together
+	double temperature_share = 0.8;  // of offset_variation
 	double two_point_fraction = 0.25;
-	celsius drift_distance{80.0};
-	double k_sigma = 6.0;
+	celsius drift_distance{80.0};    // the whole temperature drift at this distance
+	celsius spec_reference{25.0};    // the datasheet's reference temperature
+	milli_g noise_rms{4.0};          // per sample, the part's specification
+	std::size_t min_noise_samples = 10;
+	double coverage = 0.99;          // of the bound, two-sided
+};
+
+// What is known about one reading.
+struct accuracy_input {
+	// The corrected mean, sensor frame; a 2-axis part's z is the reconstructed one.
+	std::array<g_force, 3> accel{g_force(0.0), g_force(0.0), g_force(1.0)};
+	unsigned accel_axes = 3;
+	matrix3 mount = identity3; // sensor → vehicle, as the pipeline applies it
+	// Per-sample rms noise per axis, measured, in corrected units.
+	std::array<milli_g, 3> noise_rms{};
+	std::size_t averaged = 1;
+	// The reading's temperature; nullopt when the source has no temperature sensor.
+	std::optional<celsius> temperature{celsius(25.0)};
+	// The calibration is known to be this part's (serials matched). False: the part
+	// or the calibration carries no serial, nothing proves the correction fits.
+	bool part_identified = true;
+	// The in-service offset tracker's standard uncertainty per axis (g); nullopt:
+	// the axis is not tracked, the spec's stress and ageing term applies.
+	std::array<std::optional<g_force>, 3> offset_uncertainty{};
+};
+
+// The standard uncertainty of each term on one axis (mg).
+struct accuracy_terms {
+	milli_g sensitivity{0.0};
+	milli_g initial_offset{0.0};
+	milli_g nonlinearity{0.0};
+	milli_g cross_axis{0.0};
+	milli_g temperature_drift{0.0};
+	milli_g other_offset{0.0}; // stress and ageing, or the tracker's uncertainty
+	milli_g fit_residual{0.0};
+	milli_g noise{0.0};
+	// Quadrature of all of them; of the Gaussian ones (residual, noise, a tracked
+	// offset); and the sum of the uniform terms' half-widths (their limits).
+	milli_g combined{0.0};
+	milli_g gaussian{0.0};
+	milli_g uniform_limit{0.0};
 };
 
 struct accuracy_estimate {
-	budget_result budget; // the terms used (fit residual included in nonlinearity)
-	degrees accuracy{0.0};
+	std::array<accuracy_terms, 3> axis{};
+	double coverage_factor = 0.0; // k
+	degrees pitch_sigma{0.0};     // standard uncertainties
+	degrees roll_sigma{0.0};
+	degrees pitch{0.0};           // coverage bounds
+	degrees roll{0.0};
+	degrees accuracy{0.0};        // the larger of the two: what Accuracy publishes
 };
 
-// The offset-variation term (mg) of the model above at temperature t.
-[[nodiscard]] milli_g offset_variation_at(const calibration &cal, celsius t,
-					  const accuracy_model &model = {});
+// The fraction f of the temperature drift at temperature t (see above); t nullopt:
+// unknown, 1.
+[[nodiscard]] double temperature_drift_fraction(const calibration &cal, std::optional<celsius> t,
+						const accuracy_model &model = {});
 
-[[nodiscard]] accuracy_estimate estimate_accuracy(const calibration &cal, milli_g noise_rms,
-						  std::size_t averaged, celsius t, degrees angle,
+// The per-axis terms alone.
+[[nodiscard]] std::array<accuracy_terms, 3> accuracy_terms_of(const calibration &cal,
+							      const accuracy_input &in,
+							      const accuracy_model &model = {});
+
+[[nodiscard]] accuracy_estimate estimate_accuracy(const calibration &cal, const accuracy_input &in,
 						  const accuracy_model &model = {});
 
-// Angle error (degrees, ≥ 0) at angle θ for an acceleration error e (≥ 0).
+// Angle error (degrees, ≥ 0) at angle θ for an acceleration error e (≥ 0) on the
+// single axis of θ = asin(A): the larger of asin(sin θ + e) − θ and θ − asin(sin θ − e).
 [[nodiscard]] degrees angle_error(g_force e, degrees angle);
 
 } // namespace tilt

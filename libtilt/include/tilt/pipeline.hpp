@@ -50,6 +50,11 @@ struct pipeline_config {
 	// temperature moved by more than this since the last evaluation.
 	celsius coefficient_step{0.05};
 	accuracy_model accuracy{};
+	// What the accuracy estimate knows beyond the samples (see accuracy.hpp): the
+	// source measures temperature (false: the samples carry a placeholder), and
+	// the calibration is verified to be this part's.
+	bool temperature_measured = true;
+	bool part_identified = true;
 	// Samples beyond it are rejected before anything sees them (see
 	// physical_range.hpp): one corrupt row must not poison the sums.
 	physical_range range{};
@@ -79,6 +84,8 @@ public:
 	void set_calibration(const calibration &cal);
 	[[nodiscard]] const tilt::calibration &current_calibration() const { return cal_; }
 	void set_mount(const matrix3 &mount);
+	// Whether the calibration in use is verified to be this part's (accuracy.hpp).
+	void set_part_identified(bool identified) { cfg_.part_identified = identified; }
 	// The in-service offset correction (offset_tracker.hpp), subtracted from the
 	// calibrated mean at the reading's temperature. The mean does not restart:
 	// it is applied to the mean, never to the samples.

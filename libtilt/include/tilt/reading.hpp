@@ -13,7 +13,7 @@ struct reading {
 	std::chrono::nanoseconds time{}; // time of the newest sample in the mean
 	degrees pitch{};                 // vehicle frame, after the mount matrix
 	degrees roll{};
-	degrees accuracy{};          // live worst-case estimate (k-sigma), ± degrees
+	degrees accuracy{};          // ± degrees: pitch and roll each within it at 99 % (accuracy.hpp)
 	celsius temperature{};
 	deg_per_s yaw_rate{};
 	bool stationary = false;     // the mean holds no sample taken in motion
