@@ -8,6 +8,14 @@
 // aligned), which reproduces the article's arithmetic worst case by simulation,
 // and a summary of every figure against its target and the article's.
 //
+// It also checks the live Accuracy (a 99 % bound, accuracy.hpp) against the
+// errors of the simulation, which is independent of it: the part model draws each
+// term as a truncated Gaussian, the bound assumes only the spec limits. For every
+// procedure — the three above, the simpler ones (zero, flip without temperature
+// compensation) and (b), (c) measured again at the end of the ageing time — it
+// prints the share of pitch and roll errors within Accuracy (target ≥ 99 %) and
+// median Accuracy / median |error| (target ≤ 2). Printed, never asserted.
+//
 // Usage: bench_accuracy_mc [--parts N] [--seed S] [--measurements K]
 //                          [--capture-samples N] [--axes 2|3]
 #include <algorithm>
@@ -126,6 +134,21 @@ tilt::calibration article_calibration(const settings &s, const part_source &src,
 	return tilt::calibrate(caps, options_for(src.axes, tilt::calibration_method::flip));
 }
 
+// Simpler procedures: a level zero at ambient; the ±1 g flip at ambient alone.
+tilt::calibration zero_calibration(const settings &s, const part_source &src, noise_seeds &noise)
+{
+	const std::vector<tilt::capture_result> caps{capture(s, src, noise, {kind::level, {}}, ambient)};
+	return tilt::calibrate(caps, options_for(src.axes, tilt::calibration_method::zero));
+}
+
+tilt::calibration flip_calibration(const settings &s, const part_source &src, noise_seeds &noise)
+{
+	std::vector<tilt::capture_result> caps;
+	for (const auto &p : flips(src.axes))
+		caps.push_back(capture(s, src, noise, p, ambient));
+	return tilt::calibrate(caps, options_for(src.axes, tilt::calibration_method::flip));
+}
+
 // Beyond it: ±1 g on every axis at all three temperatures (offset and gain over
 // temperature; six-position with cross-axis on a 3-axis part) and, at ambient,
 // captures tilted about y (pitch: x's linearity) and about x (roll: y's), both
@@ -152,6 +175,9 @@ struct procedure {
 	std::vector<double> roll_err;
 	std::size_t covered = 0; // |error| within the live accuracy estimate
 	std::size_t count = 0;
+	std::vector<double> accuracy;  // the live Accuracy of each reading
+	std::size_t angles_covered = 0; // pitch and roll counted apart
+	bool aged = false;              // measured at the end of the ageing time
 };
 
 struct outcome {
@@ -197,6 +223,8 @@ void record(procedure &proc, const outcome &o)
 	proc.pitch_err.push_back(o.pitch_err);
 	proc.roll_err.push_back(o.roll_err);
 	proc.covered += std::max(o.pitch_err, o.roll_err) <= o.accuracy ? 1 : 0;
+	proc.angles_covered += (o.pitch_err <= o.accuracy ? 1 : 0) + (o.roll_err <= o.accuracy ? 1 : 0);
+	proc.accuracy.push_back(o.accuracy);
 	proc.count += 1;
 }
 
@@ -322,13 +350,21 @@ int main(int argc, char **argv)
 	const settings s = parse(argc, argv);
 	const auto start = std::chrono::steady_clock::now();
 
-	procedure uncal{"(a) uncalibrated, 1 sample", 1, "7.4", 7.4, {}, {}, 0, 0};
+	procedure uncal{"(a) uncalibrated, 1 sample", 1, "7.4", 7.4, {}, {}, 0, 0, {}, 0, false};
 	procedure article{"(b) article: flip + 3-point offset tempco, 100x", 100, "1.28", 1.28,
-			  {}, {}, 0, 0};
+			  {}, {}, 0, 0, {}, 0, false};
 	procedure best{s.axes == 3 ? "(c) six-position + offset/gain tempco + linearity, 1000x"
 				   : "(c) flip + offset/gain tempco + linearity, 1000x",
-		       1000, "-", 0.5, {}, {}, 0, 0};
+		       1000, "-", 0.5, {}, {}, 0, 0, {}, 0, false};
 	procedure *procs[] = {&uncal, &article, &best};
+	// Only for the Accuracy check: simpler procedures, and (b), (c) aged.
+	procedure zero{"(d) zero: level at 25 degC, 100x", 100, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
+	procedure flip{"(e) flip at 25 degC, no tempco, 100x", 100, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
+	procedure article_aged{"(b) aged: at the end of the ageing time", 100, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
+	procedure best_aged{"(c) aged: at the end of the ageing time", 1000, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
+	article_aged.aged = best_aged.aged = true;
+	procedure *honesty[] = {&uncal, &zero, &flip, &article, &best, &article_aged, &best_aged};
+	const auto ageing = std::chrono::duration_cast<std::chrono::nanoseconds>(tilt::error_model{}.ageing_time);
 
 	// The measurement conditions come from their own stream, so they do not
 	// depend on what the parts or the noise draw.
@@ -339,6 +375,10 @@ int main(int argc, char **argv)
 		const tilt::calibration none;
 		const tilt::calibration cal_b = article_calibration(s, src, noise);
 		const tilt::calibration cal_c = best_calibration(s, src, noise);
+		const tilt::calibration cal_d = zero_calibration(s, src, noise);
+		const tilt::calibration cal_e = flip_calibration(s, src, noise);
+		part_source old = src;
+		old.age = ageing;
 		for (std::size_t k = 0; k < s.measurements; ++k) {
 			const tilt::orientation pose{tilt::degrees(conditions.uniform(-30.0, 30.0)),
 						     tilt::degrees(conditions.uniform(-30.0, 30.0))};
@@ -346,6 +386,10 @@ int main(int argc, char **argv)
 			record(uncal, measure(src, noise.next(), none, pose, t, uncal.average_n));
 			record(article, measure(src, noise.next(), cal_b, pose, t, article.average_n));
 			record(best, measure(src, noise.next(), cal_c, pose, t, best.average_n));
+			record(zero, measure(src, noise.next(), cal_d, pose, t, zero.average_n));
+			record(flip, measure(src, noise.next(), cal_e, pose, t, flip.average_n));
+			record(article_aged, measure(old, noise.next(), cal_b, pose, t, article.average_n));
+			record(best_aged, measure(old, noise.next(), cal_c, pose, t, best.average_n));
 		}
 	}
 
@@ -406,6 +450,46 @@ int main(int argc, char **argv)
 		    "sign, measured at the one angle and temperature\nwhere they peak, is a "
 		    "vanishingly rare draw (the noise alone at 6 sigma: 2e-9 per reading).\n\n");
 
+	// The live Accuracy against the simulated errors. Pitch and roll errors are
+	// pooled: Accuracy claims each of them is within it at 99 %.
+	struct honesty_figures {
+		double coverage = 0.0;      // % of pitch and roll errors within Accuracy
+		double both = 0.0;          // % of readings with both within it
+		double median_acc = 0.0;
+		double median_err = 0.0;
+		double ratio = 0.0;
+	};
+	auto honesty_of = [](const procedure &p) {
+		honesty_figures h;
+		std::vector<double> err = p.pitch_err;
+		err.insert(err.end(), p.roll_err.begin(), p.roll_err.end());
+		h.coverage = 100.0 * static_cast<double>(p.angles_covered) / static_cast<double>(2 * p.count);
+		h.both = 100.0 * static_cast<double>(p.covered) / static_cast<double>(p.count);
+		h.median_acc = percentile(p.accuracy, 0.5);
+		h.median_err = percentile(err, 0.5);
+		h.ratio = h.median_err > 0.0 ? h.median_acc / h.median_err : 0.0;
+		return h;
+	};
+	constexpr double coverage_target = 99.0, ratio_target = 2.0;
+	std::printf("Accuracy honesty: the live Accuracy (a 99 %% bound on each of pitch and roll) "
+		    "against the simulated errors\n");
+	std::printf("%-50s %9s %9s %8s %8s %7s %9s %9s\n", "procedure", "covered", "both", "med acc",
+		    "med err", "ratio", "coverage", "ratio");
+	for (const procedure *p : honesty) {
+		const auto h = honesty_of(*p);
+		std::printf("%-50.50s %8.2f%% %8.2f%% %7.3f° %7.3f° %7.2f %9s %9s\n", p->name, h.coverage,
+			    h.both, h.median_acc, h.median_err, h.ratio,
+			    h.coverage >= coverage_target ? "met" : "NOT MET",
+			    h.ratio <= ratio_target ? "met" : "NOT MET");
+	}
+	std::printf("'covered': pitch and roll errors within Accuracy (target >= %.0f %%); 'both': "
+		    "readings with both within it;\n'ratio': median Accuracy / median |error| (target "
+		    "<= %.0f). The aged rows measure the parts of (b) and (c) at the end\nof their "
+		    "ageing time (the drift's ageing share fully developed, untracked). A Gaussian "
+		    "error's 99 %% bound is\n3.8x its median (2.576 / 0.674), a uniform one's 2.0x: "
+		    "ratio <= 2 with 99 %% coverage needs errors flatter than uniform.\n\n",
+		    coverage_target, ratio_target);
+
 	// The summary: every figure against its target and the article's. The corner
 	// of (a) and (b) is the article's own worst case: its target is to reproduce
 	// the article's figure (within 25 %); every other figure has a bound.
@@ -438,6 +522,15 @@ int main(int argc, char **argv)
 			else // better than the article's method on the same worst case
 				bound(l.c_str(), corner_results[c][k].pitch_err, "-", article_deg[k]);
 		}
+	}
+	for (const procedure *p : honesty) {
+		const auto h = honesty_of(*p);
+		std::string l = std::string(p->name).substr(0, 36) + ": Accuracy covers";
+		std::printf("  %-56s %6.2f%% %8s  >= %-5.0f%%   %s\n", l.c_str(), h.coverage, "-",
+			    coverage_target, h.coverage >= coverage_target ? "met" : "NOT MET");
+		l = std::string(p->name).substr(0, 36) + ": median acc/err";
+		std::printf("  %-56s %7.2f %8s  <= %-7.0f  %s\n", l.c_str(), h.ratio, "-", ratio_target,
+			    h.ratio <= ratio_target ? "met" : "NOT MET");
 	}
 	std::printf("  Targets: the population within Table 1's worst cases (7.4, 1.28 deg), the "
 		    "best pipeline within 0.5 deg;\n  the corner reproduces the article's worst "
