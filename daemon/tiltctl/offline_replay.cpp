@@ -179,6 +179,10 @@ void run_replay(const replay_options &o, context &ctx)
 					  tilt::steps_to_string(cal.steps) +
 					  "): replay a capture with temperatures");
 	}
+	// What the Accuracy may assume: temperatures measured, and the calibration
+	// proven this part's only when both carry the same serial.
+	cfg.temperature_measured = src.info().has_temperature;
+	cfg.part_identified = !cal.calibrated() || (!cal.serial.empty() && cal.serial == src.info().serial);
 	tilt::pipeline p(cfg, cal);
 
 	const bool rows = !o.summary && !ctx.json ? true : !o.output.empty();

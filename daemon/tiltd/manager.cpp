@@ -482,6 +482,9 @@ void manager::build_pipeline()
 	tilt::pipeline_config pc;
 	pc.average_n = cfg_.averaging;
 	pc.mount = link_.mount();
+	// A source without a temperature channel: Accuracy takes the full drift.
+	if (const tilt::backend *b = link_.backend())
+		pc.temperature_measured = b->info().has_temperature;
 	pipeline_.emplace(pc, calibration_.active());
 }
 
