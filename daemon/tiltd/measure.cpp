@@ -74,6 +74,8 @@ void measure_service::start(sd_bus_message *call, double accuracy_deg, std::uint
 		this, measure_session(p->config(), p->current_calibration(),
 				      source_.sample_rate ? source_.sample_rate() : 0.0, req, t),
 		ref_message(call), nullptr, t});
+	// The same reading as tiltd's: its in-service offset correction too.
+	c->session.set_offset_correction(p->offset_correction());
 	// A caller that leaves the bus (or is killed) is forgotten: no one is left
 	// to answer, and its mean would run until the deadline for nothing.
 	sd_bus_track *track = nullptr;

@@ -68,6 +68,8 @@ public:
 
 	// tiltd's calibration changed: the mean restarts under the new one.
 	void set_calibration(const tilt::calibration &cal) { pipeline_.set_calibration(cal); }
+	// tiltd's in-service offset correction (applied to the mean, which goes on).
+	void set_offset_correction(const tilt::offset_correction &c) { pipeline_.set_offset_correction(c); }
 
 	[[nodiscard]] measure_state state() const { return state_; }
 	// The reading that met the bound (reached), else the newest one judged.
