@@ -17,7 +17,18 @@
     <property name="Roll" type="d" access="read">
       <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
-    <!-- Live worst-case accuracy of Pitch/Roll (± degrees, k-sigma). -->
+    <!-- Live accuracy of Pitch and Roll, ± degrees: a 99 % coverage bound — each
+         of Pitch and Roll lies within ±Accuracy of the true angle with a
+         probability of at least 99 %. Built for this reading from the
+         calibration (its steps, fit residual and temperature points), the noise
+         measured now and the samples averaged, the distance of the temperature
+         from the calibration temperatures (the full drift when either
+         temperature is unknown), the in-service offset tracking, and whether the
+         calibration is verified to be this part's: standard uncertainties in
+         quadrature (a spec limit ±L with nothing known inside it taken as
+         uniform, L/√3), times k = 2.576, through the inclination geometry; never
+         above the arithmetic sum of the limits. 90 when the geometry is
+         saturated. Not a worst case: 1 reading in 100 may lie outside it. -->
     <property name="Accuracy" type="d" access="read">
       <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
