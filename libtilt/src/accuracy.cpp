@@ -120,7 +120,17 @@ std::array<accuracy_terms, 3> accuracy_terms_of(const calibration &cal, const ac
 	const bool offset = (c.steps & (step_zero | step_flip | step_six_position)) != 0;
 	const bool linear = (c.steps & step_linearity) != 0;
 	const bool cross = (c.steps & step_six_position) != 0;
-	const double widen = trusted ? 1.0 : std::sqrt(2.0);
+	// √2 on the terms the distrusted calibration claims to remove: its
+	// correction and this part's error are two parts' values. A term it leaves
+	// alone is this part's own error only.
+	const auto widen_if = [&](std::uint32_t steps) {
+		return !trusted && (cal.steps & steps) ? std::sqrt(2.0) : 1.0;
+	};
+	const double w_gain = widen_if(step_flip | step_six_position);
+	const double w_offset = widen_if(step_zero | step_flip | step_six_position);
+	const double w_linear = widen_if(step_linearity);
+	const double w_cross = widen_if(step_six_position);
+	const double w_drift = widen_if(step_temp_offset);
 
 	const double share = std::clamp(model.temperature_share, 0.0, 1.0);
 	const double variation = model.offset_variation.value();
@@ -133,21 +143,21 @@ std::array<accuracy_terms, 3> accuracy_terms_of(const calibration &cal, const ac
 		accuracy_terms &t = out[i];
 		uniform_terms u;
 		const double ai = std::fabs(in.accel[i].value());
-		t.sensitivity = u.add(gain ? 0.0 : widen * model.sensitivity * 1000.0 * ai);
-		t.initial_offset = u.add(offset ? 0.0 : widen * model.initial_offset.value());
-		t.nonlinearity = u.add(linear ? 0.0 : widen * model.nonlinearity.value());
+		t.sensitivity = u.add(gain ? 0.0 : w_gain * model.sensitivity * 1000.0 * ai);
+		t.initial_offset = u.add(offset ? 0.0 : w_offset * model.initial_offset.value());
+		t.nonlinearity = u.add(linear ? 0.0 : w_linear * model.nonlinearity.value());
 		double cross_var = 0.0;
 		if (!cross)
 			for (unsigned j = 0; j < 3; ++j)
 				if (j != i) {
-					const double h = widen * model.cross_axis * 1000.0 *
+					const double h = w_cross * model.cross_axis * 1000.0 *
 							 std::fabs(in.accel[j].value());
 					cross_var += h * h / 3.0;
 					u.var += h * h / 3.0;
 					u.limit += h;
 				}
 		t.cross_axis = milli_g(std::sqrt(cross_var));
-		t.temperature_drift = u.add(widen * share * variation * f);
+		t.temperature_drift = u.add(w_drift * share * variation * f);
 
 		double gauss = 0.0;
 		if (in.offset_uncertainty[i]) {

@@ -271,6 +271,14 @@ TEST(Accuracy, UnidentifiedPartDoesNotTrustItsCalibration)
 	EXPECT_NEAR(e.axis[0].initial_offset.value(), 15.0 * std::sqrt(2.0) / sqrt3, 1e-12);
 	EXPECT_NEAR(e.axis[2].sensitivity.value(), 30.0 * std::sqrt(2.0) / sqrt3, 1e-12);
 	EXPECT_NEAR(e.axis[0].other_offset.value(), 10.0 / sqrt3, 1e-12);
+	// A flip never removed the nonlinearity: this part's own 10 mg, no √2.
+	EXPECT_NEAR(e.axis[0].nonlinearity.value(), 10.0 / sqrt3, 1e-12);
+	// It claimed the temperature compensation: the drift from 25 °C, read at
+	// 105 °C, f = 1 (80/80), 40 mg → 40·√2/√3.
+	auto hot = in;
+	hot.temperature = celsius(105);
+	EXPECT_NEAR(estimate_accuracy(flip_at({-40, 25, 85}), hot).axis[0].temperature_drift.value(),
+		    40.0 * std::sqrt(2.0) / sqrt3, 1e-12);
 	EXPECT_GT(e.accuracy.value(), estimate_accuracy(calibration{}, level(4, 100)).accuracy.value());
 	// Uncalibrated, identity changes nothing: there is no correction to distrust.
 	auto u = level(4, 100);
