@@ -13,6 +13,7 @@
 
 #include "offline_commands.hpp"
 #include "offline_support.hpp"
+#include "offline_track_state.hpp"
 #include "tilt/atomic_file.hpp"
 #include "tilt/errno_text.hpp"
 #include "tilt/error.hpp"
@@ -35,6 +36,7 @@ struct replay_options {
 	std::size_t every = 0;
 	std::string mount;
 	bool summary = false;
+	std::string track_state;
 };
 
 // Where the rows go: stdout as they come, or a file that is replaced only once
@@ -94,7 +96,7 @@ std::optional<double> metadata_number(const tilt::capture_metadata &meta, const 
 }
 
 void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
-		   const tilt::pipeline &p, context &ctx)
+		   const tilt::pipeline &p, const replay_tracking *tracking, context &ctx)
 {
 	const auto &meta = src.metadata();
 	const auto true_pitch = metadata_number(meta, "pitch_deg");
@@ -117,6 +119,8 @@ void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
 			doc["pitch_error_deg"] = r.pitch.value() - *true_pitch;
 		if (true_roll)
 			doc["roll_error_deg"] = r.roll.value() - *true_roll;
+		if (tracking)
+			doc["offset_tracking"] = tracking->summary_json(r.temperature);
 		print_offline_json(doc);
 		return;
 	}
@@ -133,6 +137,8 @@ void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
 	if (true_pitch && true_roll)
 		std::printf("  true pitch %+.3f°, roll %+.3f°: error %+.3f°, %+.3f°\n", *true_pitch,
 			    *true_roll, r.pitch.value() - *true_pitch, r.roll.value() - *true_roll);
+	if (tracking)
+		tracking->print_summary(r.temperature);
 }
 
 void run_replay(const replay_options &o, context &ctx)
@@ -184,6 +190,14 @@ void run_replay(const replay_options &o, context &ctx)
 	cfg.temperature_measured = src.info().has_temperature;
 	cfg.part_identified = !cal.calibrated() || (!cal.serial.empty() && cal.serial == src.info().serial);
 	tilt::pipeline p(cfg, cal);
+	std::unique_ptr<replay_tracking> tracking;
+	if (!o.track_state.empty()) {
+		if (o.calibration.empty())
+			throw usage_error("--track-state needs a calibration (-c): the tracker follows "
+					  "the offset a calibration leaves");
+		tracking = std::make_unique<replay_tracking>(o.track_state, src.info().model,
+							     src.info().serial, cal, p);
+	}
 
 	const bool rows = !o.summary && !ctx.json ? true : !o.output.empty();
 	std::unique_ptr<row_output> out;
@@ -193,17 +207,22 @@ void run_replay(const replay_options &o, context &ctx)
 	}
 	std::size_t ready = 0;
 	const tilt::sample_sink sink = [&](const tilt::sample &s) {
-		if (p.push(s) && out && ready++ % every == 0)
+		const bool full = p.push(s);
+		if (tracking)
+			tracking->observe(s, p);
+		if (full && out && ready++ % every == 0)
 			write_row(*out, p.current_reading());
 	};
 	while (src.read(sink, 4096) == tilt::read_status::ok) {
 	}
 	if (p.samples() == 0)
 		throw tilt::csv_error(o.capture + ": the capture holds no samples");
+	if (tracking)
+		tracking->finish(p);
 	if (out)
 		out->close();
 	if (o.summary || ctx.json)
-		print_summary(p.current_reading(), src, p, ctx);
+		print_summary(p.current_reading(), src, p, tracking.get(), ctx);
 }
 
 } // namespace
@@ -232,6 +251,9 @@ void add_replay_command(CLI::App &app, context &ctx)
 	cmd->add_flag("--summary", o->summary,
 		      "Print the last reading (and its error when the capture knows the true "
 		      "angles) instead of the rows; with -o the rows still go to the file");
+	cmd->add_option("--track-state", o->track_state,
+			"In-service offset tracking: load FILE if it exists, track over the capture "
+			"(needs -c), write FILE back; replays in sequence are one service life");
 	refuse_options_as_values(*cmd);
 	cmd->callback([o, &ctx, cmd] {
 		refuse_empty_values(*cmd);

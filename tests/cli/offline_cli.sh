@@ -305,6 +305,100 @@ case_replay_errors() {
 	tc --json replay "$work/notemp.csv" --summary | json_check "no temp_c: temperature null" 'd["temperature_c"] is None'
 }
 
+# A service life as one capture: parkings at everyday slopes (12, each 4 s at rest)
+# with driving (vibration) between them. CAT FILE... joins captures end to end.
+join_captures() { # OUT FILE...
+	python3 - "$@" <<'PY'
+import sys
+out, files = sys.argv[1], sys.argv[2:]
+t0, rows, head = 0.0, [], []
+for k, f in enumerate(files):
+    last = 0.0
+    for line in open(f):
+        if line.startswith('#') or line.startswith('time_s'):
+            if k == 0 and not line.startswith('# pitch') and not line.startswith('# roll') and not line.startswith('# position'):
+                head.append(line)
+            continue
+        c = line.split(',')
+        last = float(c[0])
+        c[0] = '%.6f' % (t0 + last)
+        rows.append(','.join(c))
+    t0 += last + 0.001
+open(out, 'w').write(''.join(head) + ''.join(rows))
+PY
+}
+
+case_replay_track_state() {
+	calibration_set "$work/set" adxc1501 9
+	tc calibrate "$work"/set/*.csv -o "$work/cal.json" >/dev/null
+	local k=0 parts=() p r
+	for pr in "4 -3" "-6 2" "1 8" "-2 -7" "9 1" "-8 -5" "3 5" "-4 9" "7 -8" "0 -2" "-9 4" "5 6"; do
+		read -r p r <<<"$pr"
+		k=$((k + 1))
+		tc simulate --seed 9 --pitch "$p" --roll "$r" --vibration 0.3 --samples 1000 -o "$work/d$k.csv"
+		tc simulate --seed 9 --pitch "$p" --roll "$r" --samples 4000 -o "$work/p$k.csv"
+		parts+=("$work/d$k.csv" "$work/p$k.csv")
+	done
+	join_captures "$work/life.csv" "${parts[@]}"
+	join_captures "$work/first.csv" "${parts[@]:0:12}"
+	join_captures "$work/second.csv" "${parts[@]:12}"
+
+	tc --json replay "$work/life.csv" -c "$work/cal.json" --track-state "$work/one.json" >"$work/one.out"
+	json_check "one run: 12 parkings seen, all used, every axis tracked within the limit" \
+		'd["offset_tracking"]["periods_seen"] == 12 and d["offset_tracking"]["periods_used"] == 12 and all(a["tracked"] and abs(a["offset_mg"]) <= 10 for a in d["offset_tracking"]["axes"])' <"$work/one.out"
+	tc --json replay "$work/first.csv" -c "$work/cal.json" --track-state "$work/two.json" >"$work/two_a.out"
+	json_check "first half: a new state, 6 periods" \
+		'd["offset_tracking"]["loaded"] == False and d["offset_tracking"]["periods_seen"] == 6' <"$work/two_a.out"
+	tc --json replay "$work/second.csv" -c "$work/cal.json" --track-state "$work/two.json" >"$work/two_b.out"
+	json_check "second half: the state loaded, 6 more" \
+		'd["offset_tracking"]["loaded"] == True and d["offset_tracking"]["periods_this_run"] == 6 and d["offset_tracking"]["periods_seen"] == 12' <"$work/two_b.out"
+	cmp -s "$work/one.json" "$work/two.json" && ok "two runs in sequence leave the state one run leaves" ||
+		fail "the split service life differs from the whole"
+	python3 -c '
+import json, sys
+a = json.load(open(sys.argv[1]))["offset_tracking"]["axes"]
+b = json.load(open(sys.argv[2]))["offset_tracking"]["axes"]
+assert all(x["offset_mg"] == y["offset_mg"] and x["uncertainty_mg"] == y["uncertainty_mg"] for x, y in zip(a, b)), (a, b)
+' "$work/one.out" "$work/two_b.out" && ok "the same correction either way" || fail "corrections differ"
+	expect_rc 0 "text summary names the tracking" 'offset tracking .*13 stationary periods seen \(1 in this capture\)' -- \
+		tc replay "$work/p1.csv" -c "$work/cal.json" --track-state "$work/one.json" --summary
+	# Errors: nothing overwritten.
+	cp "$work/two.json" "$work/keep.json"
+	expect_rc 2 "--track-state needs -c" 'needs a calibration' -- tc replay "$work/life.csv" --track-state "$work/keep.json"
+	python3 -c '
+import re, sys
+t = open(sys.argv[1]).read()
+m = re.compile(r"[1-9]").search(t, t.index("\"periods\":"))
+t = t[:m.start()] + ("2" if m.group() == "1" else "1") + t[m.end():]
+open(sys.argv[2], "w").write(t)
+' "$work/keep.json" "$work/bad.json"
+	cp "$work/bad.json" "$work/bad_before.json"
+	expect_rc 1 "a damaged state refused" 'checksum mismatch' -- tc replay "$work/p1.csv" -c "$work/cal.json" --track-state "$work/bad.json"
+	cmp -s "$work/bad.json" "$work/bad_before.json" && ok "the damaged state is left as it was" || fail "the damaged state was overwritten"
+	tc simulate --seed 10 --pitch 3 --samples 3000 -o "$work/other.csv"
+	calibration_set "$work/set10" adxc1501 10
+	tc calibrate "$work"/set10/*.csv -o "$work/cal10.json" >/dev/null
+	expect_rc 1 "another part's state refused" "wrong part.*sim-0000000000000009.*sim-000000000000000a" -- \
+		tc replay "$work/other.csv" -c "$work/cal10.json" --track-state "$work/keep.json"
+	tc calibrate "$work"/set/t25_*.csv -o "$work/cal_new.json" >/dev/null
+	expect_rc 1 "a state of another calibration refused" 'not this one' -- \
+		tc replay "$work/p1.csv" -c "$work/cal_new.json" --track-state "$work/keep.json"
+	cmp -s "$work/keep.json" "$work/two.json" && ok "the state is untouched by refused runs" || fail "a refused run changed the state"
+	# A 2-axis part: periods are seen, nothing is corrected.
+	calibration_set "$work/set2" adxc1500 9
+	tc calibrate "$work"/set2/*.csv -o "$work/cal2.json" >/dev/null
+	parts=()
+	for k in 1 2 3 4 5 6 7 8 9; do
+		tc simulate --model adxc1500 --seed 9 --pitch "$k" --roll "-$k" --vibration 0.3 --samples 1000 -o "$work/e$k.csv"
+		tc simulate --model adxc1500 --seed 9 --pitch "$k" --roll "-$k" --samples 4000 -o "$work/f$k.csv"
+		parts+=("$work/e$k.csv" "$work/f$k.csv")
+	done
+	join_captures "$work/life2.csv" "${parts[@]}"
+	tc --json replay "$work/life2.csv" -c "$work/cal2.json" --track-state "$work/s2.json" |
+		json_check "2-axis part: 9 periods seen, none used, nothing tracked" \
+			'd["offset_tracking"]["periods_seen"] == 9 and d["offset_tracking"]["periods_used"] == 0 and not any(a["tracked"] for a in d["offset_tracking"]["axes"]) and all(a["uncertainty_mg"] == 10 for a in d["offset_tracking"]["axes"])'
+}
+
 # A misnamed case is a failure, not a pass with "command not found".
 if [ "$(type -t "case_$CASE")" != function ]; then
 	echo "offline_cli.sh: no case '$CASE' (cases: $(declare -F | awk '$3 ~ /^case_/ { printf "%s ", substr($3, 6) }'))" >&2
