@@ -65,10 +65,16 @@ void print_summary(const tilt::calibration &cal, const std::vector<tilt::capture
 	std::printf("calibration of %s%s%s from %zu captures: %s\n", cal.model.c_str(),
 		    cal.serial.empty() ? "" : " ", cal.serial.c_str(), caps.size(),
 		    tilt::steps_to_string(cal.steps).c_str());
-	std::printf("  reference %.2f °C, temperature points:", cal.reference_temperature.value());
-	for (const auto &t : cal.temperature_points)
-		std::printf(" %.2f", t.value());
-	std::printf(" °C\n");
+	if (cal.temperature_points.empty()) {
+		// Captures without temp_c: no temperature was measured, and 25 °C is only
+		// the origin of the (constant) polynomials.
+		std::printf("  temperature not measured (no temp_c): Accuracy takes the full drift\n");
+	} else {
+		std::printf("  reference %.2f °C, temperature points:", cal.reference_temperature.value());
+		for (const auto &t : cal.temperature_points)
+			std::printf(" %.2f", t.value());
+		std::printf(" °C\n");
+	}
 	std::printf("  axis  offset (mg)  gain        tempco offset (mg/°C, mg/°C²)  tempco gain (ppm/°C)  k2        k3\n");
 	for (unsigned i = 0; i < cal.accel_axes; ++i) {
 		const auto &ax = cal.axis[i];
