@@ -24,7 +24,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 60
-# make test fuzzes each harness this long (6 harnesses: about 2 minutes).
+# make test fuzzes each harness this long (7 harnesses: 140 s, plus the clang build).
 TEST_FUZZ_SECONDS ?= 20
 ASAN_BUILD   ?= build-asan
 

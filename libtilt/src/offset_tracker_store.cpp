@@ -149,7 +149,7 @@ tracker_load_result tracker_from_json_text(std::string_view text, const tracker_
 	try {
 		doc = json::parse(text.begin(), text.end());
 	} catch (const json::exception &e) {
-		throw fail(std::string("invalid or truncated JSON: ") + e.what());
+		throw fail("invalid or truncated JSON: " + escaped_text(e.what(), 256)); // quotes the text
 	}
 	try {
 		if (!doc.is_object())

@@ -366,13 +366,13 @@ calibration parse_checked(std::string_view text, const part_identity &expect)
 		const auto colon = what.find(": ");
 		const auto detail = colon == std::string::npos ? what : what.substr(colon + 2);
 		throw store_error(std::string(truncated ? "truncated JSON" : "invalid JSON") + " at " +
-				  position_text(text, at) + ": " + detail);
+				  position_text(text, at) + ": " + tilt::escaped_text(detail, 256));
 	} catch (const json::out_of_range &e) {
 		// A literal like 1e999: valid JSON, but no double holds it.
 		const std::string what = e.what();
 		const auto bracket = what.find("] ");
 		throw store_error("value out of range: " +
-				  (bracket == std::string::npos ? what : what.substr(bracket + 2)) +
+				  tilt::escaped_text(bracket == std::string::npos ? what : what.substr(bracket + 2), 256) +
 				  " (not a finite number)");
 	}
 	if (!doc.is_object())

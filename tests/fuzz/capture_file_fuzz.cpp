@@ -44,8 +44,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 		axes = r.accel_axes();
 		gyro = r.has_gyro();
 		temp = r.has_temperature();
-	} catch (const tilt::csv_error &) {
-		return 0; // refused, with a message: fine
+	} catch (const tilt::csv_error &e) {
+		FUZZ_CHECK_MESSAGE(e.what()); // refused, with a clean message
+		return 0;
 	}
 
 	// What was accepted survives the writer and the reader again, bit for bit.

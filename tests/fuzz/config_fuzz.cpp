@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 	std::vector<std::string> warnings;
 	const tiltd::settings s = tiltd::resolve_settings(text, {}, warnings);
 	for (const auto &w : warnings)
-		FUZZ_CHECK(message_is_safe(w));
+		FUZZ_CHECK_MESSAGE(w);
 	// A bad value falls back to the default; the alarm's hysteresis is fixed up.
 	FUZZ_CHECK(!s.alarm.enabled() || s.alarm.hysteresis < s.alarm.angle);
 
@@ -37,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 	try {
 		(void)tiltd::resolve_settings("", cli, more);
 	} catch (const tiltd::config_error &e) {
-		FUZZ_CHECK(message_is_safe(e.what()));
+		FUZZ_CHECK_MESSAGE(e.what());
 	}
 	return 0;
 }

@@ -101,7 +101,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 		}
 	} catch (const tiltd::bus_error &e) {
 		FUZZ_CHECK(named_error(e.name()));
-		FUZZ_CHECK(message_is_safe(e.what()));
+		FUZZ_CHECK_MESSAGE(e.what());
 	}
 	return 0;
 }

@@ -28,3 +28,17 @@ inline bool message_is_safe(std::string_view m)
 			return false;
 	return true;
 }
+
+// FUZZ_CHECK(message_is_safe(m)), saying which message (escaped) broke it.
+#define FUZZ_CHECK_MESSAGE(m)                                                              \
+	do {                                                                               \
+		const std::string_view fuzz_m_ = (m);                                      \
+		if (!message_is_safe(fuzz_m_)) {                                           \
+			std::fprintf(stderr, "%s:%d: unsafe message (%zu bytes): ", __FILE__, __LINE__, \
+				     fuzz_m_.size());                                      \
+			for (const unsigned char c : fuzz_m_.substr(0, 300))               \
+				std::fprintf(stderr, c < 0x20 || c >= 0x7f ? "\\x%02x" : "%c", c); \
+			std::fprintf(stderr, "\n");                                        \
+			std::abort();                                                      \
+		}                                                                          \
+	} while (0)

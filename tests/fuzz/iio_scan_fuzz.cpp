@@ -59,7 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 	try {
 		tilt::check_scan_type(t, "in_accel_x");
 	} catch (const tilt::backend_error &e) {
-		FUZZ_CHECK(message_is_safe(e.what()));
+		FUZZ_CHECK_MESSAGE(e.what());
 		return 0;
 	}
 	FUZZ_CHECK(t.storage_bits == 8 || t.storage_bits == 16 || t.storage_bits == 32 ||

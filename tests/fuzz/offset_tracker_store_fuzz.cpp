@@ -54,7 +54,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 		if (r.status != tilt::tracker_load_status::loaded)
 			return 0;
 	} catch (const tilt::store_error &e) {
-		FUZZ_CHECK(message_is_safe(e.what()));
+		FUZZ_CHECK_MESSAGE(e.what());
 		FUZZ_CHECK(tilt::tracker_to_json_text(t, b) == before); // untouched
 		return 0;
 	}
