@@ -54,11 +54,11 @@ for seeds in "$src"/tests/fuzz/corpus/*/; do
 		echo "   log: $log"
 	fi
 	echo "   $last"
-	summary+=("$(printf '%-16s %12s %7s %7s %12s  %s' "$name" "${execs:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$result")")
+	summary+=("$(printf '%-22s %12s %7s %7s %12s  %s' "$name" "${execs:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$result")")
 done
 
 echo "== fuzz summary (${seconds} s per harness)"
-printf '%-16s %12s %7s %7s %12s  %s\n' harness executions cov ft corpus result
+printf '%-22s %12s %7s %7s %12s  %s\n' harness executions cov ft corpus result
 printf '%s\n' "${summary[@]}"
 [ $failed -eq 0 ] && echo "fuzz: all harnesses clean" || echo "fuzz: FAILED"
 exit $failed
