@@ -43,7 +43,19 @@
       <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
     <!-- "uncalibrated" or the steps applied, joined by '+': zero, flip,
-         temp-offset, temp-gain, six-position, linearity. -->
+         temp-offset, temp-gain, six-position, linearity. Or "refused: <why>":
+         a stored calibration exists but is not applied (Pitch, Roll and
+         Accuracy are an uncalibrated part's; the file is kept, and moved aside
+         to calibration.json.refused[.N] by the next Commit), because it is
+         damaged ("refused: <file>: checksum mismatch …") or of another part:
+         "refused: calibration is for serial 'A', this part is 'B'", "… this part
+         has no serial to check it against", "refused: calibration was made on
+         an unidentified part (no serial), this part is 'B': calibrate this
+         part", "refused: calibration is for model 'X', this part is 'Y'", or
+         "refused: calibration is of a 2-axis part, this part has 3 axes". A
+         calibration made on a part without a serial, on a part without a
+         serial, is applied: the journal warns that the part cannot be
+         verified. -->
     <property name="CalibrationState" type="s" access="read">
       <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>

@@ -164,13 +164,14 @@ void run_replay(const replay_options &o, context &ctx)
 	tilt::replay_backend src(o.capture);
 	tilt::calibration cal;
 	if (!o.calibration.empty()) {
-		// The capture says which part it is; a calibration of another part is refused.
-		tilt::part_identity who;
-		if (!src.info().model.empty())
-			who.model = src.info().model;
-		if (!src.info().serial.empty())
-			who.serial = src.info().serial;
-		cal = tilt::load_calibration(o.calibration, who);
+		// The capture says which part it is (or nothing: an unidentified part); a
+		// calibration of another part is refused (tilt/part_identity.hpp).
+		const tilt::part_identity part = tilt::identity_of(src.info());
+		cal = tilt::load_calibration(o.calibration, part);
+		const auto who = tilt::check_part_identity(tilt::identity_of(cal), part);
+		if (who.verdict == tilt::identity_verdict::unverifiable)
+			std::fprintf(stderr, "tiltctl: warning: %s: %s\n", o.calibration.c_str(),
+				     who.reason.c_str());
 		if (cal.accel_axes != src.info().accel_axes)
 			throw tilt::store_error(o.calibration + ": calibration of a " +
 						std::to_string(cal.accel_axes) + "-axis part, capture of a " +

@@ -2,6 +2,8 @@
 #include "calibration_service.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 #include <system_error>
 
 #include "arguments.hpp"
@@ -15,6 +17,24 @@ namespace tiltd {
 
 namespace {
 constexpr auto progress_interval = std::chrono::milliseconds(100);
+
+// <path>.refused, or .refused.1, .2 ... when an earlier refused file is there:
+// moving one aside never replaces another (it may be the calibration of a part
+// that comes back).
+std::filesystem::path free_aside_path(const std::filesystem::path &path)
+{
+	for (unsigned k = 0; k < 1000; ++k) {
+		auto aside = path;
+		aside += ".refused";
+		if (k > 0)
+			aside += "." + std::to_string(k);
+		std::error_code ec;
+		if (!std::filesystem::exists(aside, ec) && !ec)
+			return aside;
+	}
+	throw std::runtime_error("1000 refused calibration files beside " + path.string() +
+				 ": remove some");
+}
 } // namespace
 
 double noise_of(const tilt::capture_result &r)
@@ -37,7 +57,19 @@ calibration_service::~calibration_service()
 		reply_->failed(error::cancelled, "tiltd is stopping");
 }
 
-std::string calibration_service::calibration_state() const { return tilt::steps_to_string(active_.steps); }
+std::string calibration_service::calibration_state() const
+{
+	return refusal_.empty() ? tilt::steps_to_string(active_.steps) : "refused: " + refusal_;
+}
+
+bool calibration_service::verified() const
+{
+	const tilt::backend *b = link_.backend();
+	if (!active_.calibrated())
+		return true;
+	return b && tilt::check_part_identity(tilt::identity_of(active_), tilt::identity_of(b->info())).verdict ==
+			    tilt::identity_verdict::match;
+}
 
 std::filesystem::path calibration_service::calibration_path() const
 {
@@ -51,10 +83,21 @@ void calibration_service::apply(const tilt::calibration &cal)
 		hooks_.applied(active_);
 }
 
+tilt::identity_check calibration_service::check_for_part(const tilt::calibration &cal) const
+{
+	const auto &info = link_.backend()->info();
+	auto who = tilt::check_part_identity(tilt::identity_of(cal), tilt::identity_of(info));
+	if (who.usable() && cal.accel_axes != info.accel_axes)
+		return {tilt::identity_verdict::refused,
+			"calibration is of a " + std::to_string(cal.accel_axes) + "-axis part, this part has " +
+				std::to_string(info.accel_axes) + " axes"};
+	return who;
+}
+
 void calibration_service::load()
 {
 	const auto path = calibration_path();
-	stored_file_refused_ = false;
+	refusal_.clear();
 	std::error_code ec;
 	const tilt::backend *b = link_.backend();
 	if (!b || !std::filesystem::exists(path, ec)) {
@@ -63,17 +106,39 @@ void calibration_service::load()
 		return;
 	}
 	const auto &info = b->info();
-	const log_field f[] = {{"TILT_SENSOR", info.model}, {"TILT_CALIBRATION", path.string()}};
-	try {
-		apply(tilt::load_calibration(path, info.model, info.serial));
-		log_message(LOG_INFO, "Loaded calibration " + calibration_state() + " from " + path.string(), f, 2);
-	} catch (const tilt::error &e) {
+	const auto refuse = [&](const std::string &why, const tilt::calibration *cal) {
+		// Running uncalibrated says so in Accuracy; the file stays for the part
+		// it belongs to (or for whoever wants to see what is wrong with it).
 		apply({});
-		stored_file_refused_ = true;
-		log_message(LOG_ERR, std::string("Refusing the stored calibration: ") + e.what() +
+		refusal_ = why;
+		const log_field f[] = {{"TILT_SENSOR", info.model},
+				       {"TILT_SENSOR_SERIAL", info.serial},
+				       {"TILT_CALIBRATION", path.string()},
+				       {"TILT_CALIBRATION_SERIAL", cal ? cal->serial : std::string()}};
+		log_message(LOG_ERR, "Refusing the stored calibration " + path.string() + ": " + why +
 					     "; running uncalibrated, the file is kept (a Commit moves it aside)",
-			    f, 2);
+			    f, cal ? 4 : 3);
+	};
+	tilt::calibration cal;
+	try {
+		// The part is judged below, by the same rule, with a message of its own.
+		cal = tilt::load_calibration(path, std::nullopt);
+	} catch (const tilt::error &e) {
+		refuse(e.what(), nullptr);
+		return;
 	}
+	const auto who = check_for_part(cal);
+	if (!who.usable()) {
+		refuse(who.reason, &cal);
+		return;
+	}
+	apply(cal);
+	const log_field f[] = {{"TILT_SENSOR", info.model}, {"TILT_CALIBRATION", path.string()}};
+	if (who.verdict == tilt::identity_verdict::unverifiable)
+		log_message(LOG_WARNING, "Using the stored calibration " + path.string() + ", but " + who.reason +
+						 ": a swapped sensor would go unnoticed",
+			    f, 2);
+	log_message(LOG_INFO, "Loaded calibration " + calibration_state() + " from " + path.string(), f, 2);
 }
 
 void calibration_service::save_and_apply(const tilt::calibration &cal)
@@ -81,13 +146,12 @@ void calibration_service::save_and_apply(const tilt::calibration &cal)
 	const auto path = calibration_path();
 	try {
 		std::filesystem::create_directories(path.parent_path());
-		if (stored_file_refused_) {
-			auto aside = path;
-			aside += ".refused";
+		if (!refusal_.empty() && std::filesystem::exists(path)) {
+			const auto aside = free_aside_path(path);
 			std::filesystem::rename(path, aside);
 			log_notice("Moved the refused calibration file aside to " + aside.string());
-			stored_file_refused_ = false;
 		}
+		refusal_.clear();
 		tilt::save_calibration(path, cal);
 	} catch (const std::exception &e) {
 		throw bus_error(error::store_failed, std::string("cannot store the calibration: ") + e.what());
@@ -233,7 +297,7 @@ void calibration_service::reset(bool factory)
 	std::filesystem::remove(path, ec);
 	if (ec)
 		throw bus_error(error::store_failed, "cannot delete " + path.string() + ": " + ec.message());
-	stored_file_refused_ = false;
+	refusal_.clear();
 	apply({});
 	log_notice("Factory reset: stored calibration deleted, running uncalibrated");
 }
@@ -252,12 +316,18 @@ void calibration_service::import_calibration(const std::string &text)
 	const tilt::backend *b = link_.backend();
 	if (!b)
 		throw bus_error(error::no_sensor, "no sensor: an imported calibration is checked against the part");
+	tilt::calibration cal;
 	try {
-		pending_ = tilt::from_json_text(text, {b->info().model, b->info().serial},
-						"imported calibration");
+		cal = tilt::from_json_text(text, std::nullopt, "imported calibration");
 	} catch (const tilt::error &e) {
 		throw bus_error(error::invalid_calibration, e.what());
 	}
+	const auto who = check_for_part(cal);
+	if (!who.usable())
+		throw bus_error(error::invalid_calibration, "imported calibration: wrong part: " + who.reason);
+	if (who.verdict == tilt::identity_verdict::unverifiable)
+		log_warning("Imported calibration accepted, but " + who.reason);
+	pending_ = std::move(cal);
 }
 
 void calibration_service::button_zero_calibration(const tilt::capture_result &level)

@@ -19,6 +19,7 @@
 #include "tilt/calibrate.hpp"
 #include "tilt/calibration.hpp"
 #include "tilt/capture.hpp"
+#include "tilt/part_identity.hpp"
 
 namespace tiltd {
 
@@ -56,8 +57,13 @@ public:
 
 	void configure(const calibration_settings &s) { cfg_ = s; }
 
-	// The stored calibration of the part now on the link (uncalibrated without
-	// one, or when the file is refused: it is kept and moved aside on Commit).
+	// The stored calibration of the part now on the link. Uncalibrated without
+	// one, and when the file is refused — damaged, or of another part by the
+	// rule of tilt/part_identity.hpp: then CalibrationState is "refused: <why>",
+	// the journal says why, and the file is kept (moved aside on Commit, to
+	// <file>.refused or the next free .refused.N). A calibration that cannot be
+	// verified (neither part nor calibration has a serial) is applied with a
+	// warning.
 	void load();
 
 	// --- the methods ------------------------------------------------------
@@ -84,7 +90,11 @@ public:
 
 	// --- properties -----------------------------------------------------------
 	[[nodiscard]] const tilt::calibration &active() const { return active_; }
+	// "uncalibrated", the steps ("flip+temp-offset"), or "refused: <why>".
 	[[nodiscard]] std::string calibration_state() const;
+	// The active calibration is proven this part's (the same serial), or there
+	// is none: what the Accuracy may credit (pipeline_config::part_identified).
+	[[nodiscard]] bool verified() const;
 	[[nodiscard]] const std::vector<tilt::capture_result> &captures() const { return captures_; }
 	[[nodiscard]] bool capturing() const { return capture_.has_value(); }
 	[[nodiscard]] bool pending() const { return pending_.has_value(); }
@@ -96,6 +106,8 @@ private:
 	void button_zero_calibration(const tilt::capture_result &level);
 	void save_and_apply(const tilt::calibration &cal);
 	void apply(const tilt::calibration &cal);
+	// The identity rule and the axis count, against the part on the link.
+	[[nodiscard]] tilt::identity_check check_for_part(const tilt::calibration &cal) const;
 	[[nodiscard]] tilt::calibrate_options options_for(tilt::calibration_method m) const;
 
 	const sensor_link &link_;
@@ -107,7 +119,7 @@ private:
 	bool progress_due_ = false;
 	std::vector<tilt::capture_result> captures_;
 	std::optional<tilt::calibration> pending_;
-	bool stored_file_refused_ = false;
+	std::string refusal_; // why the stored file is not applied; empty when it is
 };
 
 } // namespace tiltd

@@ -105,8 +105,11 @@ void set_relative(sd_event_source *s, std::chrono::microseconds in)
 manager::manager(startup s, backend_factory factory)
 	: startup_(std::move(s)), cfg_(startup_.initial), link_(std::move(factory)),
 	  calibration_(link_, {[this](const tilt::calibration &cal) {
-				       if (pipeline_)
+				       if (pipeline_) {
 					       pipeline_->set_calibration(cal);
+					       // Accuracy credits it only when proven this part's.
+					       pipeline_->set_part_identified(calibration_.verified());
+				       }
 				       measures_.set_calibration(cal);
 				       notify_status();
 			       },
@@ -485,6 +488,7 @@ void manager::build_pipeline()
 	// A source without a temperature channel: Accuracy takes the full drift.
 	if (const tilt::backend *b = link_.backend())
 		pc.temperature_measured = b->info().has_temperature;
+	pc.part_identified = calibration_.verified();
 	pipeline_.emplace(pc, calibration_.active());
 }
 

@@ -20,6 +20,8 @@ std::chrono::nanoseconds clock_ns(clockid_t id)
 
 std::string part_of(const tilt::sensor_info &i)
 {
+	if (i.model.empty())
+		return i.serial.empty() ? "unidentified part" : "serial " + i.serial;
 	return i.model + (i.serial.empty() ? "" : " " + i.serial);
 }
 

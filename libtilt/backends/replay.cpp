@@ -14,7 +14,10 @@ replay_backend::replay_backend(const std::filesystem::path &file) : reader_(file
 	if (pending_ && meta.rate_hz <= 0.0 && reader_.next(s2))
 		second = s2;
 
-	info_.model = meta.model.empty() ? "unknown" : meta.model;
+	// A capture without '# model=' / '# serial=' lines is an unidentified part:
+	// "" as everywhere (tilt/part_identity.hpp), so the calibration computed from
+	// such captures is the same part's.
+	info_.model = meta.model;
 	info_.serial = meta.serial;
 	info_.description = "replay of " + file.string();
 	info_.accel_axes = reader_.accel_axes();

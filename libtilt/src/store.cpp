@@ -345,7 +345,7 @@ std::string position_text(std::string_view text, std::size_t byte)
 	       std::to_string(byte) + ")";
 }
 
-calibration parse_checked(std::string_view text, const part_identity &expect)
+calibration parse_checked(std::string_view text, const std::optional<part_identity> &part)
 {
 	if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
 		throw store_error("file is empty");
@@ -405,12 +405,11 @@ calibration parse_checked(std::string_view text, const part_identity &expect)
 	calibration cal;
 	cal.model = reader::string(doc, "model", "");
 	cal.serial = reader::string(doc, "serial", "");
-	if (expect.model && *expect.model != cal.model)
-		throw store_error("wrong part: calibration is for model '" + cal.model +
-				  "', expected '" + *expect.model + "'");
-	if (expect.serial && !cal.serial.empty() && *expect.serial != cal.serial)
-		throw store_error("wrong part: calibration is for serial '" + cal.serial +
-				  "', expected '" + *expect.serial + "'");
+	if (part) {
+		const identity_check who = check_part_identity(identity_of(cal), *part);
+		if (!who.usable())
+			throw store_error("wrong part: " + who.reason);
+	}
 
 	const json &axes_n = reader::field(doc, "accel_axes", "");
 	if (!axes_n.is_number_integer())
@@ -517,11 +516,11 @@ std::string to_json_text(const calibration &cal)
 	}
 }
 
-calibration from_json_text(std::string_view text, const part_identity &expect,
+calibration from_json_text(std::string_view text, const std::optional<part_identity> &part,
 			   std::string_view source)
 {
 	try {
-		return parse_checked(text, expect);
+		return parse_checked(text, part);
 	} catch (const store_error &e) {
 		throw store_error(std::string(source) + ": " + e.what());
 	}
@@ -537,7 +536,8 @@ void save_calibration(const std::filesystem::path &path, const calibration &cal)
 	}
 }
 
-calibration load_calibration(const std::filesystem::path &path, const part_identity &expect)
+calibration load_calibration(const std::filesystem::path &path,
+			     const std::optional<part_identity> &part)
 {
 	std::string text;
 	try {
@@ -548,13 +548,13 @@ calibration load_calibration(const std::filesystem::path &path, const part_ident
 					  " does not exist (the part is not calibrated)");
 		throw store_error("cannot read calibration file " + path.string() + ": " + e.reason());
 	}
-	return from_json_text(text, expect, path.string());
+	return from_json_text(text, part, path.string());
 }
 
-calibration load_calibration(const std::filesystem::path &path, const std::string &expected_model,
-			     const std::string &expected_serial)
+calibration load_calibration(const std::filesystem::path &path, const std::string &model,
+			     const std::string &serial)
 {
-	return load_calibration(path, part_identity{expected_model, expected_serial});
+	return load_calibration(path, part_identity{model, serial});
 }
 
 } // namespace tilt

@@ -343,5 +343,20 @@ operator_flow() {
 closer_to() {
 	python3 -c 'import sys; t,b,a=map(float,sys.argv[1:]); assert abs(a-t) < abs(b-t), f"{a} is not closer to {t} than {b}"' "$@"
 }
+# output_has TEXT COMMAND...: the command's stdout+stderr holds TEXT (its exit
+# status does not matter).
+output_has() {
+	local text=$1 out
+	shift
+	out=$("$@" </dev/null 2>&1)
+	grep -qF -- "$text" <<<"$out" || { echo "$out"; return 1; }
+}
+# refused_naming STATE REASON: CalibrationState is "refused: ..." and says REASON.
+refused_naming() {
+	case $1 in
+	"refused: "*"$2"*) return 0 ;;
+	*) echo "CalibrationState '$1' is not 'refused: …$2…'"; return 1 ;;
+	esac
+}
 # less_than A B
 less_than() { python3 -c 'import sys; a,b=map(float,sys.argv[1:]); assert a < b, (a,b)' "$@"; }

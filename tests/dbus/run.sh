@@ -24,6 +24,19 @@ done
 # shellcheck source=tests/dbus/lib.sh
 . "$here/lib.sh"
 
+# Fixed tolerances of the readings, never tiltd's own Accuracy: the worst case of
+# the simulated part's error bounds (part_model.hpp at 25 °C: offset ±15 mg, gain
+# ±3 %, nonlinearity 10 mg, cross-axis 0.1 %, noise at 5σ of the mean), every term
+# at its limit with the sign that adds up, through the pipeline's atan2 and the
+# calibration step taken; tests/dbus/tolerances.py computes each, rounded up here.
+tol_raw_pitch=1.7  # uncalibrated, at pitch 5°, roll -3°: worst case 1.63°
+tol_raw_roll=1.5   # uncalibrated, at pitch 5°, roll -3°: worst case 1.42°
+tol_zero_level=0.2 # zero-calibrated at level, read level (only noise left): 0.17°
+tol_zero_tilt=0.5  # zero-calibrated at level, read at 5°/-3° (gain, nonlinearity left): 0.47°
+tol_flip=0.4       # flip-calibrated, read at pitch 5° (nonlinearity, cross-axis, noise): 0.38°
+tol_six_level=0.25 # six-position (400 samples each), read level: 0.22°
+tol_temp_level=0.2 # temp-offset, read level at -40 °C where it captured level (= zero, read level): 0.17°
+
 work=$(mktemp -d /tmp/tilt-dbus.XXXXXX)
 # The unprivileged client must reach the socket and run tiltctl: a 0755 tree.
 chmod 0755 "$work"
@@ -46,8 +59,9 @@ echo "== readings: dummy part held at pitch 5°, roll -3°"
 start_tiltd pitch=5,roll=-3 || { fail "tiltd starts on the dummy backend"; summary; }
 pass "tiltd starts on the dummy backend and owns org.tiltd.Tilt1"
 sleep 1 # let the mean fill with stationary samples
-check "Pitch ≈ 5° within Accuracy (busctl)" near "$(prop_busctl Pitch)" 5 "$(prop_busctl Accuracy)"
-check "Roll ≈ -3° within Accuracy (gdbus)" near "$(prop_gdbus Roll)" -3 "$(prop_gdbus Accuracy)"
+check "Pitch ≈ 5° ± $tol_raw_pitch° (busctl)" near "$(prop_busctl Pitch)" 5 "$tol_raw_pitch"
+check "Roll ≈ -3° ± $tol_raw_roll° (gdbus)" near "$(prop_gdbus Roll)" -3 "$tol_raw_roll"
+acc_uncalibrated=$(prop_busctl Accuracy)
 check "SensorState is running" test "$(prop_gdbus SensorState)" = "'running'"
 check "Sensor names the simulated adxc1501" grep -q adxc1501 <<<"$(prop_gdbus Sensor)"
 check "CalibrationState is uncalibrated" test "$(prop_gdbus CalibrationState)" = "'uncalibrated'"
@@ -56,8 +70,8 @@ check "GetSnapshot has the 12 documented keys" snapshot_has_keys
 echo "== tiltctl online"
 check "tiltctl status: exit 0 and a pitch line" \
 	bash -c "'$TILTCTL' status --bus-address='$ADDR' | grep -q '^Pitch: *+4\.\|^Pitch: *+5\.'"
-check "tiltctl get Pitch prints a number near 5" \
-	bash -c "v=\$('$TILTCTL' get Pitch --bus-address='$ADDR') && python3 -c 'import sys; assert abs(float(sys.argv[1])-5) < 1' \"\$v\""
+check "tiltctl get Pitch prints a number, 5 ± $tol_raw_pitch" \
+	bash -c "v=\$('$TILTCTL' get Pitch --bus-address='$ADDR') && python3 -c 'import sys; assert abs(float(sys.argv[1])-5) <= $tol_raw_pitch' \"\$v\""
 check "tiltctl --json get: valid JSON with every property" \
 	bash -c "'$TILTCTL' --json get --bus-address='$ADDR' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert {\"Pitch\",\"Roll\",\"Accuracy\",\"Captures\",\"Pending\"} <= d.keys(), d'"
 check "tiltctl --json status: SensorState running" \
@@ -125,8 +139,8 @@ check "the calibration is stored (calibration.json in the state dir)" test -s "$
 sleep 1
 acc1=$(prop_value Accuracy)
 check "Accuracy improved ($acc0° → $acc1°)" python3 -c "import sys; a,b=map(float,sys.argv[1:]); assert b < a, (a,b)" "$acc0" "$acc1"
-check "level part reads |Pitch|,|Roll| within Accuracy" \
-	bash -c "python3 -c 'import sys; p,r,a=map(float,sys.argv[1:]); assert abs(p)<=a and abs(r)<=a' $(prop_value Pitch) $(prop_value Roll) $acc1"
+check "level part reads Pitch ≈ 0 ± $tol_zero_level°" near "$(prop_value Pitch)" 0 "$tol_zero_level"
+check "level part reads Roll ≈ 0 ± $tol_zero_level°" near "$(prop_value Roll)" 0 "$tol_zero_level"
 check_rc "tiltctl export FILE: exit 0" 0 "$TILTCTL" export "$work/cal.json" --bus-address="$ADDR"
 check "the export is a store file with steps zero" \
 	python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['steps']=='zero', d" "$work/cal.json"
@@ -136,7 +150,9 @@ stop_tiltd
 start_tiltd pitch=5,roll=-3 || fail "tiltd restarts with the same state dir"
 sleep 1
 check "CalibrationState is still zero after the restart" test "$(prop_value CalibrationState)" = zero
-check "Pitch ≈ 5° within the calibrated Accuracy" near "$(prop_value Pitch)" 5 "$(prop_value Accuracy)"
+check "Pitch ≈ 5° ± $tol_zero_tilt° (zero-calibrated)" near "$(prop_value Pitch)" 5 "$tol_zero_tilt"
+check "Roll ≈ -3° ± $tol_zero_tilt° (zero-calibrated)" near "$(prop_value Roll)" -3 "$tol_zero_tilt"
+acc_zero=$(prop_value Accuracy)
 check_rc "tiltctl cal reset --factory --yes: exit 0" 0 "$TILTCTL" cal reset --factory --yes --bus-address="$ADDR"
 check "after a factory reset: uncalibrated, store file gone" \
 	bash -c "test \"\$('$TILTCTL' get CalibrationState --bus-address='$ADDR')\" = uncalibrated && ! test -e '$STATE/calibration.json'"
@@ -145,6 +161,40 @@ check "after the import: zero again" test "$(prop_value CalibrationState)" = zer
 printf 'not a calibration' >"$work/bad.json"
 check_rc "tiltctl import of a corrupt file: exit 1 (InvalidCalibration)" 1 \
 	"$TILTCTL" import "$work/bad.json" --yes --bus-address="$ADDR"
+
+echo "== part identity: the stored calibration under another simulated part"
+# Seed 1 (the default) made the stored zero calibration; seed 2 is another part,
+# serial sim-0000000000000002. Its reading must be an uncalibrated part's.
+part1=sim-0000000000000001
+part2=sim-0000000000000002
+cp "$STATE/calibration.json" "$work/stored.json"
+stop_tiltd
+start_tiltd pitch=5,roll=-3 --dummy-seed=2 || fail "tiltd starts on another simulated part (seed 2)"
+sleep 1
+check "Sensor is the other part ($part2)" grep -q "$part2" <<<"$(prop_gdbus Sensor)"
+state=$(prop_value CalibrationState)
+check "CalibrationState is refused, naming both serials: $state" \
+	refused_naming "$state" "calibration is for serial '$part1', this part is '$part2'"
+check "the journal says why" grep -q \
+	"Refusing the stored calibration $STATE/calibration.json: calibration is for serial '$part1', this part is '$part2'" \
+	"$work/tiltd.$tiltd_runs.log"
+check "the calibration file is kept, unchanged" cmp "$STATE/calibration.json" "$work/stored.json"
+check "Pitch is the uncalibrated part's: 5° ± $tol_raw_pitch°" near "$(prop_value Pitch)" 5 "$tol_raw_pitch"
+acc_refused=$(prop_value Accuracy)
+check "Accuracy is an uncalibrated part's ($acc_refused° against $acc_uncalibrated° uncalibrated, $acc_zero° zero-calibrated)" \
+	python3 -c 'import sys; r,u,z=map(float,sys.argv[1:]); assert r > z and abs(r - u) <= 0.25 * u, (r,u,z)' \
+	"$acc_refused" "$acc_uncalibrated" "$acc_zero"
+check_rc "tiltctl import of that calibration: exit 1 (InvalidCalibration)" 1 \
+	"$TILTCTL" import "$work/stored.json" --yes --bus-address="$ADDR"
+check "…and the message names both serials" output_has "serial '$part1', this part is '$part2'" \
+	"$TILTCTL" import "$work/stored.json" --yes --bus-address="$ADDR"
+check "SIGHUP keeps the refusal" bash -c "kill -HUP $TILTD_PID && sleep 0.5 && '$TILTCTL' get CalibrationState --bus-address='$ADDR' | grep -q '^refused: '"
+check "…and the file" cmp "$STATE/calibration.json" "$work/stored.json"
+stop_tiltd
+start_tiltd pitch=5,roll=-3 || fail "tiltd restarts on the original part (seed 1)"
+sleep 1
+check "the original part applies its calibration again: CalibrationState zero" test "$(prop_value CalibrationState)" = zero
+check "…and reads 5° ± $tol_zero_tilt° (zero-calibrated)" near "$(prop_value Pitch)" 5 "$tol_zero_tilt"
 
 echo "== flip calibration: tiltctl cal flip xyz, the part turned over by SIGUSR1"
 # The simulated part starts nose up 5° (angle:5, the truth the readings are
@@ -180,12 +230,12 @@ pitch1=$(prop_value Pitch)
 acc1=$(prop_value Accuracy)
 check "Accuracy improved ($acc0° → $acc1°)" less_than "$acc1" "$acc0"
 check "Pitch closer to the true 5° ($pitch0° → $pitch1°)" closer_to 5 "$pitch0" "$pitch1"
-check "Pitch ≈ 5° within the flip Accuracy" near "$pitch1" 5 "$acc1"
+check "Pitch ≈ 5° ± $tol_flip° (flip)" near "$pitch1" 5 "$tol_flip"
 stop_tiltd
 start_tiltd "$flip_scenario" || fail "tiltd restarts with the same state dir"
 sleep 1
 check "after a restart: CalibrationState still flip" test "$(prop_value CalibrationState)" = flip
-check "after a restart: Pitch ≈ 5° within the flip Accuracy" near "$(prop_value Pitch)" 5 "$(prop_value Accuracy)"
+check "after a restart: Pitch ≈ 5° ± $tol_flip° (flip)" near "$(prop_value Pitch)" 5 "$tol_flip"
 check "SIGUSR2 without temps= is logged and ignored: tiltd still serves" \
 	bash -c "kill -USR2 $TILTD_PID && sleep 0.3 && '$TILTCTL' get SensorState --bus-address='$ADDR' | grep -qx running"
 
@@ -218,8 +268,8 @@ roll1=$(prop_value Roll)
 check "level: the tilt error √(Pitch²+Roll²) shrank (($pitch0°, $roll0°) → ($pitch1°, $roll1°))" \
 	python3 -c 'import sys, math; p0,r0,p1,r1=map(float,sys.argv[1:]); assert math.hypot(p1,r1) < math.hypot(p0,r0)' \
 	"$pitch0" "$roll0" "$pitch1" "$roll1"
-check "level: Pitch and Roll ≈ 0 within Accuracy" \
-	bash -c "python3 -c 'import sys; p,r,a=map(float,sys.argv[1:]); assert abs(p)<=a and abs(r)<=a, (p,r,a)' $(prop_value Pitch) $(prop_value Roll) $acc1"
+check "level: Pitch ≈ 0 ± $tol_six_level° (six-position)" near "$pitch1" 0 "$tol_six_level"
+check "level: Roll ≈ 0 ± $tol_six_level° (six-position)" near "$roll1" 0 "$tol_six_level"
 stop_tiltd
 start_tiltd steps=level/+x/-x/+y/-y/+z/-z || fail "tiltd restarts"
 sleep 1
@@ -247,8 +297,8 @@ check "CalibrationState contains temp-offset ($(prop_value CalibrationState))" \
 sleep 1
 acc1=$(prop_value Accuracy)
 check "Accuracy at -40 °C improved ($acc0° → $acc1°)" less_than "$acc1" "$acc0"
-check "level at -40 °C: Pitch and Roll ≈ 0 within Accuracy" \
-	bash -c "python3 -c 'import sys; p,r,a=map(float,sys.argv[1:]); assert abs(p)<=a and abs(r)<=a, (p,r,a)' $(prop_value Pitch) $(prop_value Roll) $acc1"
+check "level at -40 °C: Pitch ≈ 0 ± $tol_temp_level° (temp-offset)" near "$(prop_value Pitch)" 0 "$tol_temp_level"
+check "level at -40 °C: Roll ≈ 0 ± $tol_temp_level° (temp-offset)" near "$(prop_value Roll)" 0 "$tol_temp_level"
 
 echo "== signals: SIGHUP reloads, SIGTERM stops cleanly"
 check "SIGHUP: tiltd reloads (logged) and still serves" reload_tiltd

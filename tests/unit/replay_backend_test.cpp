@@ -97,7 +97,9 @@ TEST(ReplayBackend, RespectsMaxSamplesAndGuessesTheRate)
 	f.write("time_s,accel_x_g,accel_y_g,accel_z_g,anglvel_z_dps,temp_c\n"
 		"0.000,0.1,0.2,,0,25\n0.004,0.1,0.2,,0,25\n0.008,0.1,0.2,,0,25\n");
 	replay_backend replay(f.path());
-	EXPECT_EQ(replay.info().model, "unknown");
+	// No '# model=' line: unknown, "" as for every reader and writer.
+	EXPECT_EQ(replay.info().model, "");
+	EXPECT_EQ(replay.info().serial, "");
 	EXPECT_EQ(replay.info().accel_axes, 2u);
 	EXPECT_DOUBLE_EQ(replay.info().sample_rate_hz, 250.0);
 

@@ -80,7 +80,7 @@ std::string edited(const std::function<void(nlohmann::json &)> &edit)
 	return j.dump(1, '\t');
 }
 
-std::string refusal(const std::string &text, const part_identity &expect = {})
+std::string refusal(const std::string &text, const std::optional<part_identity> &expect = std::nullopt)
 {
 	try {
 		(void)from_json_text(text, expect, "cal.json");
@@ -187,14 +187,54 @@ TEST(Store, FormatVersionAndChecksumAreChecked)
 TEST(Store, WrongPartIsRefused)
 {
 	const std::string text = to_json_text(sample_calibration());
-	EXPECT_THAT(refusal(text, {"adxc1500", "4711"}),
-		    HasSubstr("wrong part: calibration is for model 'adxc1501', expected 'adxc1500'"));
-	EXPECT_THAT(refusal(text, {"adxc1501", "4712"}),
-		    HasSubstr("wrong part: calibration is for serial '4711', expected '4712'"));
-	EXPECT_EQ(refusal(text, {"adxc1501", "4711"}), "accepted");
-	// Not bound to a serial: fits any part of the model.
-	const std::string unbound = edited([](auto &j) { j["serial"] = ""; });
-	EXPECT_EQ(refusal(unbound, {"adxc1501", "9999"}), "accepted");
+	EXPECT_EQ(refusal(text, part_identity{"adxc1500", "4711"}),
+		  "cal.json: wrong part: calibration is for model 'adxc1501', this part is 'adxc1500'");
+	EXPECT_EQ(refusal(text, part_identity{"adxc1501", "4712"}),
+		  "cal.json: wrong part: calibration is for serial '4711', this part is '4712'");
+	EXPECT_EQ(refusal(text, part_identity{"adxc1501", "4711"}), "accepted");
+	// Without a part (inspection) nothing is checked.
+	EXPECT_EQ(refusal(text), "accepted");
+}
+
+// The same rule as tilt/part_identity.hpp, through the store: each combination
+// of identified (a serial) and unidentified calibration and part.
+TEST(Store, PartIdentityCombinations)
+{
+	const std::string identified = to_json_text(sample_calibration());
+	const std::string unidentified = edited([](auto &j) {
+		j["model"] = "";
+		j["serial"] = "";
+	});
+	const std::string unidentified_model = edited([](auto &j) { j["serial"] = ""; });
+	// Identified on an unidentified part: refused, the calibration's serial named.
+	EXPECT_EQ(refusal(identified, part_identity{}),
+		  "cal.json: wrong part: calibration is for serial '4711', this part has no serial to "
+		  "check it against");
+	EXPECT_THAT(refusal(identified, part_identity{"adxc1501", ""}),
+		    HasSubstr("wrong part: calibration is for serial '4711'"));
+	// Unidentified on an identified part: refused, no longer "fits any serial".
+	EXPECT_THAT(refusal(unidentified, part_identity{"adxc1501", "9999"}),
+		    HasSubstr("wrong part: calibration was made on an unidentified part (no serial), "
+			      "this part is '9999'"));
+	EXPECT_THAT(refusal(unidentified_model, part_identity{"adxc1501", "9999"}),
+		    HasSubstr("wrong part: calibration was made on an unidentified part"));
+	// Unidentified on unidentified: accepted (the caller warns).
+	EXPECT_EQ(refusal(unidentified, part_identity{}), "accepted");
+	EXPECT_EQ(refusal(unidentified, part_identity{"adxc1501", ""}), "accepted");
+	EXPECT_EQ(refusal(unidentified_model, part_identity{}), "accepted");
+	EXPECT_THAT(refusal(unidentified_model, part_identity{"lis3dh", ""}),
+		    HasSubstr("wrong part: calibration is for model 'adxc1501', this part is 'lis3dh'"));
+
+	temp_dir d;
+	const fs::path p = d.path() / "cal.json";
+	spit(p, unidentified);
+	EXPECT_EQ(load_calibration(p, "", "").serial, "");
+	try {
+		(void)load_calibration(p, "adxc1501", "4711");
+		ADD_FAILURE() << "an unidentified calibration was loaded for serial 4711";
+	} catch (const store_error &e) {
+		EXPECT_THAT(e.what(), HasSubstr(p.string() + ": wrong part: "));
+	}
 }
 
 TEST(Store, IncompleteFilesNameTheField)

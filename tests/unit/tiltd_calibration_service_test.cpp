@@ -6,8 +6,11 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <unistd.h>
@@ -215,7 +218,11 @@ TEST_F(service_test, ARefusedFileIsLoggedWithItsPathAndMovedAsideOnCommit)
 	EXPECT_NE(log.find("Refusing the stored calibration"), std::string::npos) << log;
 	EXPECT_NE(log.find("TILT_CALIBRATION=" + (dir_ / "calibration.json").string() + "\n"), std::string::npos)
 		<< log;
-	EXPECT_EQ(service_.calibration_state(), "uncalibrated");
+	// CalibrationState says it is refused, and why; nothing is applied.
+	const std::string state = service_.calibration_state();
+	EXPECT_EQ(state.rfind("refused: " + (dir_ / "calibration.json").string() + ": ", 0), 0u) << state;
+	EXPECT_NE(state.find("JSON at line 1"), std::string::npos) << state;
+	EXPECT_FALSE(service_.active().calibrated());
 
 	answer a;
 	service_.capture("level", 200, std::make_unique<recording_reply>(a));
@@ -237,4 +244,209 @@ TEST_F(service_test, AWaitingCaptureIsCancelledWhenTheServiceGoes)
 	}
 	EXPECT_EQ(a.error_name, error::cancelled);
 	EXPECT_EQ(a.message, "tiltd is stopping");
+}
+
+// --- the part's identity (tilt/part_identity.hpp) against the stored file ---------
+
+namespace {
+
+// The simulated part with its serial (and model) withheld: another vendor's IIO
+// accelerometer that does not tell who it is.
+class unidentified_backend final : public tilt::backend {
+public:
+	explicit unidentified_backend(const tilt::dummy_config &cfg, bool keep_model)
+		: inner_(cfg), info_(inner_.info())
+	{
+		info_.serial.clear();
+		if (!keep_model)
+			info_.model.clear();
+	}
+	[[nodiscard]] const tilt::sensor_info &info() const override { return info_; }
+	[[nodiscard]] int poll_fd() const override { return inner_.poll_fd(); }
+	tilt::read_status read(const tilt::sample_sink &sink, std::size_t max) override
+	{
+		return inner_.read(sink, max);
+	}
+
+private:
+	tilt::dummy_backend inner_;
+	tilt::sensor_info info_;
+};
+
+class identity_test : public service_test {
+protected:
+	// A zero calibration of the part now on the link, committed to the store.
+	void commit_zero(calibration_service &svc, sensor_link &link)
+	{
+		answer a;
+		svc.capture("level", 200, std::make_unique<recording_reply>(a));
+		for (std::size_t done = 0; done < 3000 && !a.position;) {
+			const auto r = link.read([&](const tilt::sample &s) { svc.push(s, s.time); }, 100);
+			svc.after_batch();
+			done += r.samples;
+		}
+		ASSERT_TRUE(a.position.has_value()) << a.error_name << ": " << a.message;
+		(void)svc.compute("zero");
+		svc.commit();
+	}
+
+	// A service on a fresh link to the simulated part of `seed`, optionally with
+	// its identity withheld, loading the store; its log in `log`.
+	struct other_part {
+		sensor_link link;
+		calibration_service service;
+		std::string log;
+		other_part(const fs::path &dir, unsigned long seed, int withheld)
+			: link([withheld](const settings &s) -> std::unique_ptr<tilt::backend> {
+				  auto cfg = parse_dummy_scenario(s.dummy_scenario, s.dummy_seed, s.sample_rate);
+				  cfg.paced = false;
+				  if (withheld == 0)
+					  return std::make_unique<tilt::dummy_backend>(cfg);
+				  return std::make_unique<unidentified_backend>(cfg, withheld == 1);
+			  }),
+			  service(link, {})
+		{
+			settings s;
+			s.backend = backend_kind::dummy;
+			s.dummy_scenario = "pitch=0,roll=0";
+			s.dummy_seed = seed;
+			if (!link.open(s))
+				throw std::runtime_error("the simulated part does not open");
+			calibration_settings c;
+			c.state_dir = dir.string();
+			service.configure(c);
+			log_set_target(log_target::stderr_);
+			log_set_max_priority(LOG_INFO);
+			testing::internal::CaptureStderr();
+			service.load();
+			log = testing::internal::GetCapturedStderr();
+			log_set_max_priority(LOG_WARNING);
+		}
+	};
+	static constexpr int identified = 0, serial_withheld = 1, all_withheld = 2;
+
+	std::string file_text() const
+	{
+		std::ifstream in(dir_ / "calibration.json");
+		return {std::istreambuf_iterator<char>(in), {}};
+	}
+};
+
+std::string bus_error_of(const std::function<void()> &f)
+{
+	try {
+		f();
+	} catch (const bus_error &e) {
+		return std::string(e.name()) + ": " + e.what();
+	}
+	return "no error";
+}
+
+} // namespace
+
+TEST_F(identity_test, TheSamePartAppliesItsCalibration)
+{
+	start("pitch=0,roll=0"); // seed 1: serial sim-0000000000000001
+	commit_zero(service_, link_);
+	other_part same(dir_, 1, identified);
+	EXPECT_EQ(same.service.calibration_state(), "zero");
+	EXPECT_TRUE(same.service.verified());
+	EXPECT_EQ(same.log.find("cannot verify"), std::string::npos) << same.log;
+}
+
+TEST_F(identity_test, AnotherSerialIsRefusedNamingBothAndTheFileIsKept)
+{
+	start("pitch=0,roll=0");
+	commit_zero(service_, link_);
+	const std::string stored = file_text();
+
+	other_part swapped(dir_, 2, identified); // serial sim-0000000000000002
+	const std::string why = "calibration is for serial 'sim-0000000000000001', this part is "
+				"'sim-0000000000000002'";
+	EXPECT_EQ(swapped.service.calibration_state(), "refused: " + why);
+	EXPECT_FALSE(swapped.service.active().calibrated()) << "Accuracy must be an uncalibrated part's";
+	EXPECT_NE(swapped.log.find("Refusing the stored calibration " + (dir_ / "calibration.json").string() +
+				   ": " + why + "; running uncalibrated, the file is kept"),
+		  std::string::npos)
+		<< swapped.log;
+	EXPECT_NE(swapped.log.find("TILT_SENSOR_SERIAL=sim-0000000000000002 "), std::string::npos) << swapped.log;
+	EXPECT_NE(swapped.log.find("TILT_CALIBRATION_SERIAL=sim-0000000000000001"), std::string::npos)
+		<< swapped.log;
+	EXPECT_EQ(file_text(), stored) << "nothing is deleted or rewritten";
+
+	// Importing it is refused the same way; the refusal and the file stay.
+	const std::string imported = bus_error_of([&] { swapped.service.import_calibration(stored); });
+	EXPECT_EQ(imported, std::string(error::invalid_calibration) + ": imported calibration: wrong part: " + why);
+	EXPECT_FALSE(swapped.service.pending());
+	EXPECT_EQ(swapped.service.calibration_state(), "refused: " + why);
+
+	// The original part comes back: its calibration applies again.
+	other_part back(dir_, 1, identified);
+	EXPECT_EQ(back.service.calibration_state(), "zero");
+	EXPECT_EQ(file_text(), stored);
+}
+
+TEST_F(identity_test, ACommitOnTheOtherPartMovesTheRefusedFileAsideWithoutReplacingOne)
+{
+	start("pitch=0,roll=0");
+	commit_zero(service_, link_);
+	const std::string first = file_text();
+	fs::create_directories(dir_);
+	std::ofstream(dir_ / "calibration.json.refused") << "an earlier refused file";
+
+	other_part swapped(dir_, 2, identified);
+	commit_zero(swapped.service, swapped.link);
+	EXPECT_EQ(swapped.service.calibration_state(), "zero");
+	EXPECT_TRUE(swapped.service.verified());
+	std::ifstream earlier(dir_ / "calibration.json.refused"), moved(dir_ / "calibration.json.refused.1");
+	EXPECT_EQ(std::string(std::istreambuf_iterator<char>(earlier), {}), "an earlier refused file");
+	EXPECT_EQ(std::string(std::istreambuf_iterator<char>(moved), {}), first);
+}
+
+TEST_F(identity_test, AnIdentifiedCalibrationOnAnUnidentifiedPartIsRefused)
+{
+	start("pitch=0,roll=0");
+	commit_zero(service_, link_);
+	for (const int withheld : {serial_withheld, all_withheld}) {
+		other_part anonymous(dir_, 1, withheld); // the same part, but it cannot say so
+		EXPECT_EQ(anonymous.service.calibration_state(),
+			  "refused: calibration is for serial 'sim-0000000000000001', this part has no "
+			  "serial to check it against");
+		EXPECT_FALSE(anonymous.service.active().calibrated());
+		EXPECT_TRUE(fs::is_regular_file(dir_ / "calibration.json"));
+	}
+}
+
+TEST_F(identity_test, AnUnidentifiedCalibrationOnAnIdentifiedPartIsRefused)
+{
+	fs::create_directories(dir_);
+	{
+		other_part anonymous(dir_, 1, serial_withheld);
+		commit_zero(anonymous.service, anonymous.link);
+		EXPECT_EQ(anonymous.service.active().serial, "");
+	}
+	other_part identified_part(dir_, 1, identified);
+	EXPECT_EQ(identified_part.service.calibration_state(),
+		  "refused: calibration was made on an unidentified part (no serial), this part is "
+		  "'sim-0000000000000001': calibrate this part");
+	EXPECT_FALSE(identified_part.service.active().calibrated());
+}
+
+TEST_F(identity_test, AnUnidentifiedCalibrationOnAnUnidentifiedPartIsUsedWithAWarning)
+{
+	fs::create_directories(dir_);
+	for (const int withheld : {serial_withheld, all_withheld}) {
+		{
+			other_part maker(dir_, 1, withheld);
+			commit_zero(maker.service, maker.link);
+			EXPECT_FALSE(maker.service.verified()) << "nothing proves it is this part's";
+		}
+		other_part user(dir_, 1, withheld);
+		EXPECT_EQ(user.service.calibration_state(), "zero");
+		EXPECT_TRUE(user.service.active().calibrated());
+		EXPECT_FALSE(user.service.verified());
+		EXPECT_NE(user.log.find("cannot verify the part"), std::string::npos) << user.log;
+		EXPECT_EQ(user.log.find("Refusing"), std::string::npos) << user.log;
+		fs::remove(dir_ / "calibration.json");
+	}
 }

@@ -8,14 +8,16 @@
 #include <string>
 
 #include "tilt/calibration.hpp"
+#include "tilt/part_identity.hpp"
 #include "tilt/sample.hpp"
 
 namespace tilt {
 
 // What the backend found. `model` is the part ("adxc1500", "adxc1501", or the IIO
-// device name of another accelerometer); calibrations are bound to model+serial.
+// device name of another accelerometer); calibrations are bound to model+serial
+// by the rule of tilt/part_identity.hpp. Unknown is "" for both.
 struct sensor_info {
-	std::string model;
+	std::string model;       // empty when unknown (a capture without '# model=')
 	std::string serial;      // empty when the part has none
 	std::string description; // human readable: URI, device path, "simulated", file
 	unsigned accel_axes = 3;
@@ -26,6 +28,11 @@ struct sensor_info {
 	// identity for a part that does not say.
 	matrix3 mount = identity3;
 };
+
+[[nodiscard]] inline part_identity identity_of(const sensor_info &info)
+{
+	return {info.model, info.serial};
+}
 
 enum class read_status {
 	ok,          // zero or more samples were delivered; more may come

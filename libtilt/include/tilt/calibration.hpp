@@ -52,7 +52,7 @@ inline constexpr matrix3 identity3{{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0,
 
 struct calibration {
 	std::string model;  // part the calibration belongs to, e.g. "adxc1501"
-	std::string serial; // empty: not bound to one serial number
+	std::string serial; // empty: made on an unidentified part (tilt/part_identity.hpp)
 	unsigned accel_axes = 3;
 	std::uint32_t steps = 0; // calibration_step bits; 0 = uncalibrated
 	celsius reference_temperature{25.0};

@@ -7,7 +7,7 @@
 // Format (version 1), keys in this order on disk, "crc32" last:
 //   {
 //     "format": "tilt-calibration", "version": 1,
-//     "model": "adxc1501", "serial": "1234", "accel_axes": 3,
+//     "model": "adxc1501", "serial": "1234", "accel_axes": 3,  ("" : unknown)
 //     "steps": "flip+temp-offset",              (names of steps_to_string)
 //     "reference_temperature_c": 25.0,
 //     "temperature_points_c": [-40.0, 25.0, 105.0],
@@ -30,6 +30,7 @@
 #include <string_view>
 
 #include "tilt/calibration.hpp"
+#include "tilt/part_identity.hpp"
 
 namespace tilt {
 
@@ -37,14 +38,6 @@ inline constexpr std::string_view calibration_format_tag = "tilt-calibration";
 inline constexpr int calibration_format_version = 1;
 // A calibration is about 2 KiB; a larger file is refused unread (1 MiB).
 inline constexpr std::size_t max_calibration_bytes = std::size_t{1} << 20;
-
-// Which part a calibration must belong to. nullopt skips the check (inspection
-// tools only; the daemon always states both). A calibration with an empty serial is
-// not bound to one part and matches any serial of its model.
-struct part_identity {
-	std::optional<std::string> model;
-	std::optional<std::string> serial;
-};
 
 // Serialize; throws store_error for a calibration that could not be read back
 // (non-finite numbers, values out of range).
@@ -56,7 +49,12 @@ struct part_identity {
 // cross-axis terms six-position; tempcos temp-offset/temp-gain; k2/k3 linearity;
 // and each step claimed needs its coefficients). `source` names the text in
 // messages (a path, "<stdin>").
-[[nodiscard]] calibration from_json_text(std::string_view text, const part_identity &expect = {},
+// `part` is the part the calibration is for: one that check_part_identity()
+// refuses throws store_error "wrong part: <its reason>"; an unverifiable one is
+// returned (the caller warns, see tilt/part_identity.hpp). nullopt skips the
+// check: inspection only, never to apply the calibration.
+[[nodiscard]] calibration from_json_text(std::string_view text,
+					 const std::optional<part_identity> &part = std::nullopt,
 					 std::string_view source = "calibration");
 
 // Write atomically and durably (tilt/atomic_file.hpp): a temp file of a unique
@@ -67,10 +65,10 @@ void save_calibration(const std::filesystem::path &path, const calibration &cal)
 
 // Reads only a regular file of at most max_calibration_bytes: a FIFO, a device
 // or a directory is refused with store_error, without blocking on it.
+// `part` as for from_json_text().
 [[nodiscard]] calibration load_calibration(const std::filesystem::path &path,
-					   const part_identity &expect);
+					   const std::optional<part_identity> &part);
 [[nodiscard]] calibration load_calibration(const std::filesystem::path &path,
-					   const std::string &expected_model,
-					   const std::string &expected_serial);
+					   const std::string &model, const std::string &serial);
 
 } // namespace tilt
