@@ -227,6 +227,25 @@ case_replay() {
 	json_check "uncalibrated summary" 'd["calibration"] == "uncalibrated" and d["averaged"] == 1000' <"$work/u.json"
 	json_check "calibrated summary" 'd["calibration"].endswith("linearity") and abs(d["pitch_error_deg"]) < 0.2' <"$work/c.json"
 	expect_rc 0 "text summary" 'error' -- tc replay "$work/m.csv" -c "$work/cal.json" --summary
+	# Captures with only the documented header (no '# model=' / '# serial=' lines):
+	# their calibration is an unidentified part's and replays such captures.
+	mkdir -p "$work/bare"
+	local f files=() positions=()
+	for f in "$work"/set/t25_[+-][xyz].csv; do
+		grep -v '^#' "$f" >"$work/bare/${f##*/}"
+		files+=("$work/bare/${f##*/}")
+		positions+=("--position=$(basename "$f" .csv | sed 's/^t25_//')")
+	done
+	grep -v '^#' "$work/m.csv" >"$work/bare_m.csv"
+	expect_rc 0 "headerless captures calibrate" -- tc calibrate "${files[@]}" "${positions[@]}" -o "$work/bare_cal.json"
+	expect_rc 0 "…and replay a headerless capture, warning that the part cannot be verified" \
+		'warning: .*cannot verify the part' -- tc replay "$work/bare_m.csv" -c "$work/bare_cal.json" --summary
+	expect_rc 1 "an identified calibration on a headerless capture is refused" \
+		"wrong part: calibration is for serial 'sim-0000000000000009', this part has no serial" -- \
+		tc replay "$work/bare_m.csv" -c "$work/cal.json"
+	expect_rc 1 "a headerless calibration on an identified capture is refused" \
+		"wrong part: calibration was made on an unidentified part \(no serial\), this part is 'sim-0000000000000009'" -- \
+		tc replay "$work/m.csv" -c "$work/bare_cal.json"
 	expect_rc 0 "mount matrix turns pitch into roll" -- python3 -c '
 import subprocess, json, sys
 d = json.loads(subprocess.check_output([sys.argv[1], "--json", "replay", sys.argv[2], "--mount", "0,-1,0; 1,0,0; 0,0,1", "--average", "1000"]))
