@@ -398,6 +398,67 @@ CTX=local
 stop_tiltd
 note "phase took $((SECONDS - t0)) s"
 
+# --- the part's identity bound to its calibration --------------------------------------
+
+# A zero calibration of this part, then another part (another serial) in its
+# place: tiltd must not apply the calibration to it, must say so, and must keep
+# the file; the first part back gets its calibration again.
+cal_state() { prop CalibrationState; }
+cal_state_is() { [ "$(cal_state)" = "$1" ]; }
+cal_refused() { [[ $(cal_state) == refused:* ]]; }
+rebind() { echo "$spi" >"$drv/unbind" && echo "$spi" >"$drv/bind"; }
+CTX=local/identity
+t0=$SECONDS
+dev=$(iio_dev adxc1501)
+spi=$(spi_dev_of "$dev")
+emul_attitude 0 0
+rm -f "$WORK/state/calibration.json"
+start_tiltd ident --uri=local: --device=tilt-emul
+if poll 60 state_is running; then
+	serial_a=$(cat "$dev/serialnumber")
+	out=$(tctl cal capture level --samples 200 --yes 2>&1)
+	rc=$?
+	check_eq "level capture over the bus" 0 "$rc"
+	[ "$rc" = 0 ] || note "cal capture: $(tail -n 2 <<<"$out" | tr '\n' ' ')"
+	tctl cal compute zero >/dev/null 2>&1
+	check_eq "compute zero" 0 "$?"
+	tctl cal commit >/dev/null 2>&1
+	check_eq "commit" 0 "$?"
+	poll 10 cal_state_is zero
+	check_eq "CalibrationState zero on part $serial_a" zero "$(cal_state)"
+	sum_a=$(md5sum <"$WORK/state/calibration.json")
+	check "the calibration names the part's serial" grep -q "$serial_a" "$WORK/state/calibration.json"
+
+	emul_set serial_num 4660
+	rebind
+	dev=$(iio_dev adxc1501)
+	serial_b=$(cat "$dev/serialnumber")
+	check "another part after the rebind (serial $serial_b, was $serial_a)" test "$serial_b" != "$serial_a"
+	if poll 30 cal_refused; then
+		ok "CalibrationState refuses the calibration on part $serial_b"
+	else
+		not_ok "CalibrationState refuses the calibration on part $serial_b" "CalibrationState '$(cal_state)': $(tiltd_log)"
+	fi
+	note "CalibrationState on the other part: $(cal_state)"
+	check "the refusal names both serials" bash -c '[[ $1 == *"$2"* && $1 == *"$3"* ]]' _ "$(cal_state)" "$serial_a" "$serial_b"
+	check "tiltd's log says why" grep -qi "serial" "$TILTD_LOG"
+	check_eq "the stored calibration is kept, unchanged" "$sum_a" "$(md5sum <"$WORK/state/calibration.json")"
+
+	emul_set serial_num 0
+	rebind
+	dev=$(iio_dev adxc1501)
+	if poll 30 cal_state_is zero; then
+		ok "the first part back: its calibration applied again"
+	else
+		not_ok "the first part back: its calibration applied again" "CalibrationState '$(cal_state)'"
+	fi
+else
+	not_ok "tiltd runs for the identity checks" "SensorState '$(prop SensorState)': $(tiltd_log)"
+fi
+stop_tiltd
+rm -f "$WORK/state/calibration.json"
+note "phase took $((SECONDS - t0)) s"
+
 # --- teardown ------------------------------------------------------------------------
 
 CTX=""
