@@ -61,8 +61,13 @@ enum class property : unsigned {
 	captures,
 	capturing,
 	pending,
+	offset_tracking,
+	offset_correction,
+	offset_uncertainty,
+	offset_periods,
+	offset_periods_seen,
 };
-inline constexpr std::size_t property_count = 15;
+inline constexpr std::size_t property_count = 20;
 
 // When tiltd announces a property (PropertiesChanged) and what its getter answers.
 enum class publish_rule {
@@ -98,6 +103,11 @@ inline constexpr std::array<property_info, property_count> properties{{
 	{property::captures, "Captures", calibration_interface, "a(sudd)", publish_rule::state},
 	{property::capturing, "Capturing", calibration_interface, "b", publish_rule::state},
 	{property::pending, "Pending", calibration_interface, "b", publish_rule::state},
+	{property::offset_tracking, "OffsetTracking", calibration_interface, "s", publish_rule::state},
+	{property::offset_correction, "OffsetCorrection", calibration_interface, "ad", publish_rule::state},
+	{property::offset_uncertainty, "OffsetUncertainty", calibration_interface, "ad", publish_rule::state},
+	{property::offset_periods, "OffsetPeriods", calibration_interface, "t", publish_rule::state},
+	{property::offset_periods_seen, "OffsetPeriodsSeen", calibration_interface, "t", publish_rule::state},
 }};
 
 [[nodiscard]] constexpr std::size_t index(property p) { return static_cast<std::size_t>(p); }

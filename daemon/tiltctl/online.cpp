@@ -107,15 +107,43 @@ void print_status(const nlohmann::json &s)
 	std::printf("Updated:      %s\n", format_time(ts).c_str());
 }
 
+// The in-service offset tracking (Calibration.Offset*): state, periods, and per
+// axis the correction with its 3σ uncertainty, mg.
+void print_tracking(const nlohmann::json &c)
+{
+	const std::string state = c.value("OffsetTracking", std::string("n/a"));
+	std::printf("Offset track: %s", state.c_str());
+	if (c.contains("OffsetPeriods") && c.contains("OffsetPeriodsSeen"))
+		std::printf(", %s of %s stationary periods used", format_value(c["OffsetPeriods"]).c_str(),
+			    format_value(c["OffsetPeriodsSeen"]).c_str());
+	std::printf("\n");
+	const auto &corr = c.value("OffsetCorrection", nlohmann::json::array());
+	const auto &unc = c.value("OffsetUncertainty", nlohmann::json::array());
+	if (state != "tracking" || !corr.is_array() || !unc.is_array() || corr.size() != unc.size())
+		return;
+	std::printf("Offset corr:  ");
+	for (std::size_t i = 0; i < corr.size(); ++i)
+		std::printf("%s%c %+.2f ± %.2f mg", i ? ", " : "", "xyz"[i % 3], number(corr[i]),
+			    number(unc[i]));
+	std::printf("\n");
+}
+
 void cmd_status(context &ctx, const bus_options &opts)
 {
 	bus_client bus(opts);
 	auto reply = bus.call(tiltd_interface, "GetSnapshot");
-	const auto snapshot = read_value(reply.get());
-	if (ctx.json)
+	auto snapshot = read_value(reply.get());
+	nlohmann::json tracking = nlohmann::json::object();
+	for (const char *k : {"OffsetTracking", "OffsetPeriods", "OffsetPeriodsSeen", "OffsetCorrection",
+			      "OffsetUncertainty"})
+		tracking[k] = bus.property(calibration_interface, k);
+	if (ctx.json) {
+		snapshot.update(tracking);
 		print_json(snapshot);
-	else
+	} else {
 		print_status(snapshot);
+		print_tracking(tracking);
+	}
 	// A script asking "is there an inclination?" gets its answer from the code.
 	const auto state = snapshot.value("SensorState", std::string());
 	if (state == tilt1::sensor_state::no_sensor)

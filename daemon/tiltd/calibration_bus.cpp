@@ -218,6 +218,16 @@ int method_import(sd_bus_message *msg, void *userdata, sd_bus_error *error)
 	});
 }
 
+int method_reset_offset_tracking(sd_bus_message *msg, void *userdata, sd_bus_error *error)
+{
+	return bus_guard(error, [&] {
+		check_sender(msg);
+		mgr(userdata).reset_offset_tracking();
+		mgr(userdata).changed();
+		return sd_bus_reply_method_return(msg, "");
+	});
+}
+
 const sd_bus_vtable *calibration_vtable()
 {
 	static const std::vector<sd_bus_vtable> table = [] {
@@ -238,6 +248,8 @@ const sd_bus_vtable *calibration_vtable()
 						method_export, SD_BUS_VTABLE_UNPRIVILEGED),
 			SD_BUS_METHOD_WITH_ARGS("Import", SD_BUS_ARGS("s", calibration), SD_BUS_NO_RESULT,
 						method_import, SD_BUS_VTABLE_UNPRIVILEGED),
+			SD_BUS_METHOD("ResetOffsetTracking", "", "", method_reset_offset_tracking,
+				      SD_BUS_VTABLE_UNPRIVILEGED),
 		};
 		const sd_bus_vtable signal =
 			SD_BUS_SIGNAL_WITH_ARGS("CaptureProgress", SD_BUS_ARGS("s", position, "u", done, "u", total), 0);

@@ -161,6 +161,7 @@ const std::vector<key> &keys()
 		{"output", "averaging", integer(&settings::averaging, 1, 100000)},
 		{"calibration", "state_dir", text(&settings::state_dir, false)},
 		{"calibration", "capture_timeout", real(&settings::capture_timeout, 1.0, 3600.0)},
+		{"calibration", "offset_tracking", boolean(&settings::offset_tracking)},
 		{"alarm", "chip",
 		 [](settings &s, const std::string &v) -> std::string {
 			 s.alarm.chip = v;

@@ -53,6 +53,7 @@ struct settings {
 	// [calibration]
 	std::string state_dir = "/var/lib/tiltd";
 	double capture_timeout = 10.0; // s of motion before NotStationary
+	bool offset_tracking = true;   // in-service offset tracking (offset_tracking.hpp)
 	// [alarm], [button]
 	alarm_settings alarm;
 	button_settings button;

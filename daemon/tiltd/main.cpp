@@ -53,6 +53,7 @@ int main(int argc, char **argv)
 		{"--averaging", "output.averaging", "Samples in the mean"},
 		{"--state-dir", "calibration.state_dir", "Directory of calibration.json"},
 		{"--capture-timeout", "calibration.capture_timeout", "Seconds of motion before a capture fails"},
+		{"--offset-tracking", "calibration.offset_tracking", "Track the offset in service (yes/no)"},
 		{"--alarm-chip", "alarm.chip", "GPIO chip of the slope alarm output"},
 		{"--alarm-line", "alarm.line", "GPIO line (name or offset) of the alarm"},
 		{"--alarm-angle", "alarm.angle", "Alarm beyond this |pitch| or |roll|, degrees"},

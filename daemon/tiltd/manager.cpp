@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "manager.hpp"
 
+#include <cmath>
 #include <csignal>
 #include <ctime>
 #include <system_error>
@@ -109,6 +110,7 @@ manager::manager(startup s, backend_factory factory)
 					       pipeline_->set_calibration(cal);
 					       // Accuracy credits it only when proven this part's.
 					       pipeline_->set_part_identified(calibration_.verified());
+					       start_tracking();
 				       }
 				       measures_.set_calibration(cal);
 				       notify_status();
@@ -174,7 +176,13 @@ manager::manager(startup s, backend_factory factory)
 	bus_->request_name();
 }
 
-manager::~manager() { sample_source_.reset(); }
+manager::~manager()
+{
+	sample_source_.reset();
+	// The period in progress ends and is saved.
+	if (pipeline_)
+		tracking_.stop(*pipeline_);
+}
 
 std::chrono::nanoseconds manager::now() const
 {
@@ -325,6 +333,7 @@ void manager::on_samples_ready()
 void manager::on_sample(const tilt::sample &s)
 {
 	pipeline_->push(s);
+	tracking_.on_sample(s, *pipeline_);
 	calibration_.push(s, now());
 	measures_.push(s);
 }
@@ -418,6 +427,14 @@ property_values manager::state_values() const
 	v[property::captures] = std::move(rows);
 	v[property::capturing] = calibration_.capturing();
 	v[property::pending] = calibration_.pending();
+	const double t = std::get<double>(live_[property::temperature]);
+	const offset_tracking_status ts = tracking_.status(tilt::celsius{std::isfinite(t) ? t : 25.0});
+	v[property::offset_tracking] = ts.state;
+	v[property::offset_correction] = std::vector<double>(ts.correction_mg.begin(), ts.correction_mg.end());
+	v[property::offset_uncertainty] =
+		std::vector<double>(ts.uncertainty_mg.begin(), ts.uncertainty_mg.end());
+	v[property::offset_periods] = ts.periods_used;
+	v[property::offset_periods_seen] = ts.periods_seen;
 	return v;
 }
 
@@ -490,6 +507,26 @@ void manager::build_pipeline()
 		pc.temperature_measured = b->info().has_temperature;
 	pc.part_identified = calibration_.verified();
 	pipeline_.emplace(pc, calibration_.active());
+	start_tracking();
+}
+
+// The tracker follows the calibration in use on this part: loaded again, or
+// started afresh when its state was made under another calibration.
+void manager::start_tracking()
+{
+	const tilt::backend *b = link_.backend();
+	if (!pipeline_ || !b)
+		return;
+	tracking_.start(cfg_.offset_tracking, cfg_.state_dir, b->info().model, b->info().serial,
+			calibration_.active(), *pipeline_);
+}
+
+void manager::reset_offset_tracking()
+{
+	if (!pipeline_ || !tracking_.active())
+		throw bus_error(tilt1::error::invalid_argument,
+				"no offset tracking to reset: " + tracking_.status(tilt::celsius{25.0}).state);
+	tracking_.reset(*pipeline_);
 }
 
 // --- GPIO, steering, reload ------------------------------------------------------
@@ -592,6 +629,7 @@ void manager::apply_settings(const settings &s)
 	cfg_.deadband = s.deadband;
 	cfg_.averaging = s.averaging;
 	cfg_.capture_timeout = s.capture_timeout;
+	cfg_.offset_tracking = s.offset_tracking;
 	cfg_.alarm = s.alarm;
 	cfg_.button = s.button;
 	cfg_.state_dir = s.state_dir;

@@ -19,6 +19,7 @@
 #include "dummy_steering.hpp"
 #include "gpio.hpp"
 #include "measure.hpp"
+#include "offset_tracking.hpp"
 #include "property_values.hpp"
 #include "publish_policy.hpp"
 #include "sd_handles.hpp"
@@ -57,6 +58,8 @@ public:
 	[[nodiscard]] property_values snapshot() const;
 	[[nodiscard]] calibration_service &calibration() { return calibration_; }
 	[[nodiscard]] measure_service &measures() { return measures_; }
+	// ResetOffsetTracking: forget the periods seen; the empty state is saved.
+	void reset_offset_tracking();
 	// After a method changed state: announce what changed.
 	void changed();
 
@@ -75,6 +78,7 @@ private:
 	void attach_sensor();
 	void sensor_stopped();
 	void build_pipeline();
+	void start_tracking();
 	void apply_settings(const settings &s);
 	void setup_gpio();
 	void publish_reading();
@@ -100,6 +104,7 @@ private:
 	sensor_link link_;
 	calibration_service calibration_;
 	measure_service measures_; // Measure callers: after the bus, answered before it goes
+	offset_tracking_service tracking_;
 	std::optional<dummy_steering> steering_; // the dummy's steps= and temps=
 	std::optional<tilt::pipeline> pipeline_;
 

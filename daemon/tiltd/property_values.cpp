@@ -21,6 +21,8 @@ property_value empty_value(std::string_view signature)
 		return std::uint64_t{0};
 	if (signature == "s")
 		return std::string();
+	if (signature == "ad")
+		return std::vector<double>();
 	return std::vector<capture_row>();
 }
 
@@ -47,6 +49,7 @@ const char *signature_of(const property_value &v)
 				  [](std::uint32_t) { return "u"; },
 				  [](std::uint64_t) { return "t"; },
 				  [](const std::string &) { return "s"; },
+				  [](const std::vector<double> &) { return "ad"; },
 				  [](const std::vector<capture_row> &) { return "a(sudd)"; },
 			  },
 			  v);
@@ -63,6 +66,9 @@ int append_value(sd_bus_message *m, const property_value &v)
 				  [m](std::uint32_t u) { return sd_bus_message_append_basic(m, 'u', &u); },
 				  [m](std::uint64_t t) { return sd_bus_message_append_basic(m, 't', &t); },
 				  [m](const std::string &s) { return sd_bus_message_append_basic(m, 's', s.c_str()); },
+				  [m](const std::vector<double> &ds) {
+					  return sd_bus_message_append_array(m, 'd', ds.data(), ds.size() * sizeof(double));
+				  },
 				  [m](const std::vector<capture_row> &rows) {
 					  int r = sd_bus_message_open_container(m, 'a', "(sudd)");
 					  for (const auto &c : rows) {

@@ -28,8 +28,8 @@ struct capture_row {
 	friend bool operator==(const capture_row &, const capture_row &) = default;
 };
 
-using property_value =
-	std::variant<double, bool, std::uint32_t, std::uint64_t, std::string, std::vector<capture_row>>;
+using property_value = std::variant<double, bool, std::uint32_t, std::uint64_t, std::string,
+				    std::vector<double>, std::vector<capture_row>>;
 
 class property_values {
 public:

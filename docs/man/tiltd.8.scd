@@ -70,6 +70,9 @@ has the same-named key in *tiltd.conf*(5); the command line wins.
 *--capture-timeout* _S_
 	Seconds of motion before a calibration capture fails.
 
+*--offset-tracking* *yes*|*no*
+	In-service offset tracking (default: yes).
+
 *--alarm-chip*, *--alarm-line*, *--alarm-angle*, *--alarm-hysteresis*, *--alarm-active-low*
 	The slope alarm output (see *tiltd.conf*(5)).
 
@@ -101,8 +104,10 @@ every member.
 	GetSnapshot returns them together. Anyone may read.
 
 *org.tiltd.Tilt1.Calibration*
-	Capture, CancelCapture, Compute, Inspect, Commit, Reset, Export, Import;
-	root and members of group *tilt* may call them.
+	Capture, CancelCapture, Compute, Inspect, Commit, Reset, Export, Import,
+	ResetOffsetTracking; root and members of group *tilt* may call them. The
+	properties OffsetTracking, OffsetCorrection, OffsetUncertainty,
+	OffsetPeriods and OffsetPeriodsSeen show the in-service offset tracking.
 
 Errors are named *org.tiltd.Error.*_Name_ (InvalidArgument, Busy, NoSensor,
 NotStationary, NotEnoughCaptures, StoreFailed, AccessDenied, ...).
@@ -114,6 +119,10 @@ _/etc/tiltd/tiltd.conf_
 
 _/var/lib/tiltd/calibration.json_
 	The stored calibration, written atomically, bound to the part's serial.
+
+_/var/lib/tiltd/offset_tracker.json_
+	The in-service offset tracking's stationary periods, bound to the part
+	and its calibration.
 
 # EXIT STATUS
 

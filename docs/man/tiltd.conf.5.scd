@@ -67,6 +67,12 @@ the stored calibration; the *[sensor]* settings need a restart.
 	A capture fails with NotStationary after this many seconds of motion.
 	Default: 10.
 
+*offset_tracking* = *yes*|*no*
+	In-service offset tracking on a calibrated 3-axis part: the offset that
+	appears after calibration, estimated from stationary periods in several
+	orientations (|a| = 1 g) and subtracted. State in
+	_offset_tracker.json_ in *state_dir*. Default: yes.
+
 # [alarm]
 
 A GPIO output asserted while |pitch| or |roll| exceeds *angle*, released

@@ -33,6 +33,12 @@ field() { sed -nE "s/.* $1=(-?[0-9.]+).*/\1/p" <<<"$2" | head -n 1; }
 follows() {
 	local name=$1 out now pitch
 	shift
+	# tiltd answers the bus before its first reading: wait for one, so the
+	# example's "now" line has angles to print.
+	for i in $(seq 100); do
+		[[ $(prop_value Pitch) =~ ^-?[0-9] ]] && break
+		sleep 0.1
+	done
 	"$@" >"$work/$name.out" 2>"$work/$name.err" &
 	local pid=$!
 	local i

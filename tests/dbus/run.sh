@@ -313,6 +313,6 @@ check "…and the message names ServiceUnknown" \
 	bash -c "'$TILTCTL' status --bus-address='$ADDR' 2>&1 | grep -q 'org.freedesktop.DBus.Error.ServiceUnknown'"
 check_rc "tiltctl status without a bus: exit 3" 3 "$TILTCTL" status --bus-address="unix:path=$work/no-such-bus"
 
-for part in robustness measure; do . "$here/$part.sh"; done # bus timeouts, ImplausibleCapture; Measure
+for part in robustness measure tracking; do . "$here/$part.sh"; done # bus timeouts, ImplausibleCapture; Measure; offset tracking
 
 summary
