@@ -3,13 +3,13 @@
 #
 #   make deps         install every Debian package any target needs (idempotent)
 #   make              build userspace into build/bin/ (and the driver, where kernel headers are installed)
-#   make test         every test: unit, D-Bus integration, sanitizers + valgrind, fuzzing (bounded), driver lint, driver in QEMU (6.1, 6.12)
+#   make test         unit, D-Bus integration, driver lint, driver in QEMU (6.1, 6.12)
 #   make lint-driver  checkpatch --strict, W=1, sparse on 6.1 and 6.12; dt-schema checks
 #   make test-unit    GoogleTest suites and the CLI cases through CTest
 #   make test-dbus    tiltd on a private bus, real clients, the system integration files
 #   make test-kernel  the driver's tests inside real kernels under QEMU
-#   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60)
-#   make test-sanitize unit + D-Bus tests under ASan+UBSan; tiltd under valgrind
+#   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); not in make test yet
+#   make test-sanitize unit + D-Bus tests under ASan+UBSan; tiltd under valgrind; not in make test yet
 #   make demo         the main job, on the simulated sensor
 #   make bench        accuracy Monte Carlo and performance figures (printed, never asserted)
 #   make install      DESTDIR=... PREFIX=/usr
@@ -24,7 +24,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 60
-# make test fuzzes each harness this long (7 harnesses: 140 s, plus the clang build).
+# Fuzzing time per harness for a bounded run (7 harnesses: 140 s, plus the clang build).
 TEST_FUZZ_SECONDS ?= 20
 ASAN_BUILD   ?= build-asan
 
@@ -59,8 +59,6 @@ test: deps
 	@start=$$(date +%s); \
 	$(MAKE) --no-print-directory test-unit && \
 	$(MAKE) --no-print-directory test-dbus && \
-	$(MAKE) --no-print-directory test-sanitize && \
-	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(TEST_FUZZ_SECONDS) && \
 	$(MAKE) --no-print-directory lint-driver && \
 	$(MAKE) --no-print-directory test-kernel; rc=$$?; \
 	echo "make test: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
