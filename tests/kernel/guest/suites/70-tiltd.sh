@@ -427,7 +427,7 @@ if poll 60 state_is running; then
 	poll 10 cal_state_is zero
 	check_eq "CalibrationState zero on part $serial_a" zero "$(cal_state)"
 	sum_a=$(md5sum <"$WORK/state/calibration.json")
-	check "the calibration names the part's serial" grep -q "$serial_a" "$WORK/state/calibration.json"
+	check "the calibration names the part's serial" grep -qE "\"serial\": *\"$serial_a\"" "$WORK/state/calibration.json"
 
 	emul_set serial_num 4660
 	rebind
