@@ -198,31 +198,31 @@
     <!-- In-service offset tracking: parked, a 3-axis part sees only gravity, so
          |a| = 1 g over stationary periods in several orientations makes the offset
          that appeared after calibration observable (a fixed-radius sphere fit per
-         temperature band). The correction is applied to the readings. Read live;
-         not announced by PropertiesChanged. -->
+         temperature band). The correction is applied to the readings. Announced
+         by PropertiesChanged when they change. -->
     <!-- "off" (configuration), "idle: uncalibrated", "not possible: 2-axis part",
          "tracking". -->
     <property name="OffsetTracking" type="s" access="read">
-      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="false"/>
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
     <!-- The correction subtracted per axis (x, y, z), mg, at the current
          temperature; 0 on an axis the orientations seen do not make observable.
          Never beyond ±10 mg. -->
     <property name="OffsetCorrection" type="ad" access="read">
-      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="false"/>
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
     <!-- Its uncertainty per axis, mg, 3σ; the 10 mg limit on an untracked axis. -->
     <property name="OffsetUncertainty" type="ad" access="read">
-      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="false"/>
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
     <!-- Stationary periods the correction uses, and periods seen in all (kept in
          the state directory's offset_tracker.json, bound to the part and its
          calibration; a new calibration starts afresh). -->
     <property name="OffsetPeriods" type="t" access="read">
-      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="false"/>
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
     <property name="OffsetPeriodsSeen" type="t" access="read">
-      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="false"/>
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
     <signal name="CaptureProgress">
       <arg name="position" type="s"/>
