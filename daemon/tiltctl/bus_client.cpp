@@ -358,4 +358,24 @@ bool interrupted()
 	return got_signal != 0;
 }
 
+void pending_reply::throw_if_error() const
+{
+	if (!error_name.empty())
+		throw bus_error(error_name, error_message);
+}
+
+extern "C" int on_pending_reply(sd_bus_message *m, void *userdata, sd_bus_error *)
+{
+	auto *p = static_cast<pending_reply *>(userdata);
+	p->done = true;
+	if (sd_bus_message_is_method_error(m, nullptr)) {
+		const sd_bus_error *e = sd_bus_message_get_error(m);
+		p->error_name = e && e->name ? e->name : "org.freedesktop.DBus.Error.Failed";
+		p->error_message = e && e->message ? e->message : "";
+	} else {
+		p->reply.reset(sd_bus_message_ref(m));
+	}
+	return 0;
+}
+
 } // namespace tiltctl

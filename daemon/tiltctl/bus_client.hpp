@@ -111,4 +111,17 @@ nlohmann::json read_value(sd_bus_message *m);
 void install_interrupt_handler();
 bool interrupted();
 
+// The answer to an asynchronous call: pass on_pending_reply and the object to
+// sd_bus_call_async, run the bus until done, then throw_if_error().
+struct pending_reply {
+	bool done = false;
+	message_ptr reply;
+	std::string error_name;
+	std::string error_message;
+
+	// A method error as bus_error; nothing once the reply came.
+	void throw_if_error() const;
+};
+extern "C" int on_pending_reply(sd_bus_message *m, void *userdata, sd_bus_error *);
+
 } // namespace tiltctl

@@ -67,10 +67,7 @@ std::string instruction(const std::string &position)
 
 struct capture_state {
 	progress *bar = nullptr;
-	bool done = false;
-	message_ptr reply;
-	std::string error_name;
-	std::string error_message;
+	pending_reply call;
 	std::exception_ptr error;
 };
 
@@ -86,20 +83,6 @@ extern "C" int on_capture_progress(sd_bus_message *m, void *userdata, sd_bus_err
 		st->bar->update(position, done, total);
 	} catch (...) {
 		st->error = std::current_exception();
-	}
-	return 0;
-}
-
-extern "C" int on_capture_reply(sd_bus_message *m, void *userdata, sd_bus_error *)
-{
-	auto *st = static_cast<capture_state *>(userdata);
-	st->done = true;
-	if (sd_bus_message_is_method_error(m, nullptr)) {
-		const sd_bus_error *e = sd_bus_message_get_error(m);
-		st->error_name = e && e->name ? e->name : "org.freedesktop.DBus.Error.Failed";
-		st->error_message = e && e->message ? e->message : "";
-	} else {
-		st->reply.reset(sd_bus_message_ref(m));
 	}
 	return 0;
 }
@@ -140,17 +123,17 @@ nlohmann::json capture(bus_client &bus, const std::string &position, unsigned sa
 	check(sd_bus_message_append(call.get(), "su", position.c_str(), samples),
 	      "Failed to append");
 	raw = nullptr;
-	check(sd_bus_call_async(bus.get(), &raw, call.get(), on_capture_reply, &st,
+	check(sd_bus_call_async(bus.get(), &raw, call.get(), on_pending_reply, &st.call,
 				static_cast<std::uint64_t>(timeout.count())),
 	      "Failed to call Capture");
 	slot_ptr reply_slot{raw};
 
 	install_interrupt_handler();
-	bus.run_until([&] { return st.done || st.error; }, std::chrono::steady_clock::time_point::max());
+	bus.run_until([&] { return st.call.done || st.error; }, std::chrono::steady_clock::time_point::max());
 	bar.finish();
 	if (st.error)
 		std::rethrow_exception(st.error);
-	if (!st.done) {
+	if (!st.call.done) {
 		// Interrupted: do not leave tiltd averaging for nobody.
 		try {
 			bus.call(calibration_interface, "CancelCapture");
@@ -159,9 +142,8 @@ nlohmann::json capture(bus_client &bus, const std::string &position, unsigned sa
 		}
 		throw prompt_cancelled("interrupted; the capture at " + position + " was cancelled");
 	}
-	if (!st.error_name.empty())
-		throw bus_error(st.error_name, st.error_message);
-	return read_value(st.reply.get());
+	st.call.throw_if_error();
+	return read_value(st.call.reply.get());
 }
 
 void print_capture(const nlohmann::json &r)

@@ -27,10 +27,7 @@ struct measure_state {
 	bool tty = false;
 	bool drawn = false;
 	std::chrono::steady_clock::time_point last_line{};
-	bool done = false;
-	message_ptr reply;
-	std::string error_name;
-	std::string error_message;
+	pending_reply call;
 	std::exception_ptr error;
 };
 
@@ -80,20 +77,6 @@ extern "C" int on_measure_progress(sd_bus_message *m, void *userdata, sd_bus_err
 	return 0;
 }
 
-extern "C" int on_measure_reply(sd_bus_message *m, void *userdata, sd_bus_error *)
-{
-	auto *st = static_cast<measure_state *>(userdata);
-	st->done = true;
-	if (sd_bus_message_is_method_error(m, nullptr)) {
-		const sd_bus_error *e = sd_bus_message_get_error(m);
-		st->error_name = e && e->name ? e->name : "org.freedesktop.DBus.Error.Failed";
-		st->error_message = e && e->message ? e->message : "";
-	} else {
-		st->reply.reset(sd_bus_message_ref(m));
-	}
-	return 0;
-}
-
 void cmd_measure(context &ctx, const bus_options &opts, double accuracy, unsigned timeout_s)
 {
 	bus_client bus(opts);
@@ -116,31 +99,29 @@ void cmd_measure(context &ctx, const bus_options &opts, double accuracy, unsigne
 	const auto wait = std::chrono::duration_cast<std::chrono::microseconds>(
 		std::chrono::seconds(timeout_s) + reply_margin);
 	raw = nullptr;
-	check(sd_bus_call_async(bus.get(), &raw, call.get(), on_measure_reply, &st,
+	check(sd_bus_call_async(bus.get(), &raw, call.get(), on_pending_reply, &st.call,
 				static_cast<std::uint64_t>(wait.count())),
 	      "Failed to call Measure");
 	slot_ptr reply_slot{raw};
 
 	install_interrupt_handler();
-	bus.run_until([&] { return st.done || st.error; }, std::chrono::steady_clock::time_point::max());
+	bus.run_until([&] { return st.call.done || st.error; }, std::chrono::steady_clock::time_point::max());
 	if (st.drawn)
 		std::fputc('\n', stderr);
 	if (st.error)
 		std::rethrow_exception(st.error);
-	if (!st.done)
+	if (!st.call.done)
 		// Leaving the bus is enough: tiltd forgets a caller that is gone.
 		throw prompt_cancelled("interrupted; the measurement was abandoned");
-	if (!st.error_name.empty()) {
-		// The async call's own timeout names NoReply: tiltd did not answer.
-		throw bus_error(st.error_name, st.error_message);
-	}
+	// The async call's own timeout names NoReply: tiltd did not answer.
+	st.call.throw_if_error();
 
 	double pitch = 0.0;
 	double roll = 0.0;
 	double acc = 0.0;
 	double temperature = 0.0;
 	std::uint32_t samples = 0;
-	check(sd_bus_message_read(st.reply.get(), "ddddu", &pitch, &roll, &acc, &temperature, &samples),
+	check(sd_bus_message_read(st.call.reply.get(), "ddddu", &pitch, &roll, &acc, &temperature, &samples),
 	      "Failed to read the reply of Measure");
 	if (ctx.json) {
 		print_json({{"Pitch", pitch},
