@@ -223,4 +223,5 @@ main() {
 	fi
 }
 
-main "$@"
+# Sourced (scripts/cross.sh reuses debian_mirror): define only.
+[ "${BASH_SOURCE[0]}" != "$0" ] || main "$@"
