@@ -48,7 +48,7 @@ _tiltctl()
 	--bus)
 		mapfile -t COMPREPLY < <(compgen -W 'system session' -- "$cur")
 		return ;;
-	-o | --output | -c | --calibration | --calibration-set)
+	-o | --output | -c | --calibration | --calibration-set | --chart-js)
 		mapfile -t COMPREPLY < <(compgen -f -- "$cur")
 		return ;;
 	esac

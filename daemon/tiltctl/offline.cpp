@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Offline subcommands: budget, simulate, calibrate, replay.
+// Offline subcommands: budget, simulate, calibrate, replay, report.
 #include <cmath>
 #include <cstdio>
 
@@ -35,6 +35,7 @@ void add_offline_commands(CLI::App &app, context &ctx)
 	add_simulate_command(app, ctx);
 	add_calibrate_command(app, ctx);
 	add_replay_command(app, ctx);
+	add_report_command(app, ctx);
 }
 
 } // namespace tiltctl

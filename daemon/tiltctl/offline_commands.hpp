@@ -16,6 +16,7 @@ void add_budget_command(CLI::App &app, context &ctx);
 void add_simulate_command(CLI::App &app, context &ctx);
 void add_calibrate_command(CLI::App &app, context &ctx);
 void add_replay_command(CLI::App &app, context &ctx);
+void add_report_command(CLI::App &app, context &ctx);
 
 // One JSON document on stdout; NaN and infinities become null so the output
 // always parses.

@@ -57,6 +57,17 @@ each answer. A socket that never answers, a hung tiltd or an unreachable
 	accuracy as CSV. A calibration of another part is refused, with both
 	serials named.
 
+*report* _CALIBRATION_ [_CAPTURE_...] *-o* _FILE_ [*--average* _N_] [*--chart-js* _FILE_]
+	Write a self-contained HTML report of a calibration: the part, the
+	method, each axis's offset and gain over temperature (the fitted curve,
+	and the flip pairs of the calibration captures given), the linearity
+	residuals, the error budget, and, for captures of known angles
+	(*# pitch_deg=*, *# roll_deg=*), a histogram of the replayed readings'
+	errors beside the Accuracy they claimed. The plots are drawn by Chart.js,
+	read from */usr/share/javascript/chart.js/chart.min.js* (Debian's
+	libjs-chart.js) and inlined, so the file opens offline. A file that is
+	not a valid calibration is refused with exit status 2.
+
 # ONLINE COMMANDS
 
 *status*
@@ -118,6 +129,7 @@ tiltctl simulate --calibration-set cal/
 tiltctl calibrate cal/*.csv -o calibration.json
 tiltctl simulate --pitch 5 -o five.csv
 tiltctl replay five.csv -c calibration.json --summary
+tiltctl report calibration.json cal/*.csv five.csv -o report.html
 ```
 
 Flip-calibrate the sensor tiltd runs:
