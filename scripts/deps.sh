@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # Install the Debian 12 packages a make target needs, and only those.
 #
-#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, bench, fuzz, sanitize, kernel, all
+#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, bench, fuzz, sanitize, report, kernel, all
 #
 #   userspace  build libtilt, tiltd, tiltctl; run the unit tests and make demo
 #   dbus       the D-Bus integration tests (make test-dbus)
@@ -10,6 +10,8 @@
 #   fuzz       make fuzz: clang and its libFuzzer/sanitizer runtimes
 #   sanitize   make test-sanitize: valgrind (gcc's ASan/UBSan runtimes come
 #              with build-essential)
+#   report     make test-report: headless Chromium renders a report, Pillow
+#              reads its screenshot
 #   kernel     the driver: build, lint and the tests inside QEMU (make driver,
 #              make lint-driver, make test-kernel)
 #
@@ -24,11 +26,12 @@ declare -A SETS=(
 		libiio-dev libgpiod-dev libsystemd-dev
 		nlohmann-json3-dev libcli11-dev libinih-dev zlib1g-dev
 		libgtest-dev libgmock-dev libbenchmark-dev python3 dbus-daemon
-		scdoc man-db"
+		scdoc man-db libjs-chart.js"
 	[dbus]="dbus-daemon dbus-bin libglib2.0-bin systemd python3-gi gir1.2-glib-2.0"
 	[bench]="valgrind"
 	[fuzz]="clang libclang-rt-dev"
 	[sanitize]="valgrind"
+	[report]="chromium python3-pil fonts-dejavu-core"
 	[kernel]="linux-headers-amd64 linux-source sparse dwarves
 		device-tree-compiler dt-schema
 		qemu-system-x86 busybox-static cpio gzip xz-utils kmod
@@ -37,11 +40,11 @@ declare -A SETS=(
 
 want=("$@")
 [ ${#want[@]} -gt 0 ] || want=(userspace)
-[ "${want[0]}" = all ] && want=(userspace dbus bench fuzz sanitize kernel)
+[ "${want[0]}" = all ] && want=(userspace dbus bench fuzz sanitize report kernel)
 
 PKGS=()
 for set in "${want[@]}"; do
-	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus bench fuzz sanitize kernel all)" >&2; exit 2; }
+	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus bench fuzz sanitize report kernel all)" >&2; exit 2; }
 	# shellcheck disable=SC2206 # the sets are word lists
 	PKGS+=(${SETS[$set]})
 done
