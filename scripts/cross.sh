@@ -39,7 +39,8 @@ CROSS_COMPILE=$TRIPLET-
 # set) and the C/C++ runtime it is compiled for.
 SYSROOT_PKGS=(libc6-dev libstdc++-12-dev
 	libiio-dev libgpiod-dev libsystemd-dev nlohmann-json3-dev libcli11-dev
-	libinih-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev)
+	libinih-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+	libmosquitto-dev)
 
 log() { echo "cross: $*" >&2; }
 die() { echo "cross: error: $*" >&2; exit 1; }
@@ -76,18 +77,27 @@ xapt_setup() {
 	fi
 }
 
-# The .deb of pkg=ver in the cache, downloaded once.
-xfetch() { # xfetch <pkg> <version>
-	local pkg=$1 ver=$2 deb
+cached_deb() { # cached_deb <pkg>=<version>
+	local ver=${1#*=}
+	find "$XCACHE/debs" -maxdepth 1 -name "${1%%=*}_${ver//:/%3a}_*.deb" | head -n1
+}
+
+# The .debs of pkg=ver..., downloaded once (in one apt call), listed in order.
+xfetch() { # xfetch <pkg>=<version>...
+	local p need=()
 	mkdir -p "$XCACHE/debs"
-	deb=$(find "$XCACHE/debs" -maxdepth 1 -name "${pkg}_${ver//:/%3a}_*.deb" | head -n1)
-	if [ -z "$deb" ]; then
+	for p in "$@"; do
+		[ -n "$(cached_deb "$p")" ] || need+=("$p")
+	done
+	if [ ${#need[@]} -gt 0 ]; then
 		xapt_setup
-		(cd "$XCACHE/debs" && apt-get -qq "${XAPT[@]}" download "$pkg=$ver" >&2)
-		deb=$(find "$XCACHE/debs" -maxdepth 1 -name "${pkg}_${ver//:/%3a}_*.deb" | head -n1)
-		[ -n "$deb" ] || die "download of $pkg $ver ($DEB_ARCH) gave no .deb"
+		log "downloading ${#need[@]} $DEB_ARCH packages"
+		(cd "$XCACHE/debs" && apt-get -qq "${XAPT[@]}" download "${need[@]}" >&2)
 	fi
-	echo "$deb"
+	for p in "$@"; do
+		[ -n "$(cached_deb "$p")" ] || die "download of $p ($DEB_ARCH) gave no .deb"
+		cached_deb "$p"
+	done
 }
 
 # Absolute symlinks in an unpacked tree point into the host: make them
@@ -116,15 +126,16 @@ sysroot() {
 		return 0
 	fi
 	log "building the $DEB_ARCH sysroot in $root ($(wc -l <<<"$plan") packages)"
-	local new=$root.new p
+	local new=$root.new
 	rm -rf "$new"
 	mkdir -p "$new/usr/bin" "$new/usr/sbin" "$new/usr/lib" "$new/etc"
 	ln -s usr/bin "$new/bin"
 	ln -s usr/sbin "$new/sbin"
 	ln -s usr/lib "$new/lib"
-	for p in $plan; do
-		dpkg-deb --fsys-tarfile "$(xfetch "${p%%=*}" "${p#*=}")" |
-			tar -C "$new" -xf - --keep-directory-symlink
+	local deb
+	# shellcheck disable=SC2086 # the plan is a word list
+	for deb in $(xfetch $plan); do
+		dpkg-deb --fsys-tarfile "$deb" | tar -C "$new" -xf - --keep-directory-symlink
 	done
 	relativize_links "$new"
 	echo "$plan" >"$new/.plan"
@@ -161,7 +172,7 @@ headers() { # headers <6.1|6.12>
 		[ -n "$ver" ] || die "no linux-headers-$kver in the $DEB_ARCH index"
 		rm -rf "$root"
 		mkdir -p "$root"
-		dpkg-deb -x "$(xfetch "linux-headers-$kver" "$ver")" "$root"
+		dpkg-deb -x "$(xfetch "linux-headers-$kver=$ver")" "$root"
 		# scripts and tools -> ../../lib/linux-kbuild-*: the host's Kbuild.
 		local kbuild
 		kbuild=$(readlink "$kdir/scripts")
