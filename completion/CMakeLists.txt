@@ -4,5 +4,5 @@ install(FILES tiltctl.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/
         RENAME tiltctl)
 add_test(NAME bash_completion
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/completion.sh
-                 ${CMAKE_CURRENT_SOURCE_DIR}/tiltctl.bash $<TARGET_FILE:tiltctl>)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/tiltctl.bash ${TILTCTL_TEST_COMMAND})
 set_tests_properties(bash_completion PROPERTIES LABELS cli TIMEOUT 120)

@@ -19,5 +19,5 @@ add_custom_target(man ALL DEPENDS ${MAN_OUTPUTS})
 
 add_test(NAME man_pages
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/man_pages.sh ${CMAKE_BINARY_DIR}/man
-                 $<TARGET_FILE:tiltctl> ${MAN_PAGES})
+                 ${TILTCTL_TEST_COMMAND} ${MAN_PAGES})
 set_tests_properties(man_pages PROPERTIES LABELS cli TIMEOUT 120)
