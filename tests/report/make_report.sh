@@ -20,4 +20,7 @@ for case in "3 -2 25" "-5 4 60" "8 1 -10" "2 -7 40"; do
 	"$TILTCTL" simulate --model adxc1501 --seed 7 --pitch "$pitch" --roll "$roll" \
 		--temperature "$temp" --samples 3000 -o "$DIR/known_$k.csv"
 done
-"$TILTCTL" report "$DIR/cal.json" "$DIR"/set/*.csv "$DIR"/known_*.csv -o "$DIR/report.html" "$@"
+# From inside DIR: the page names the files as a user who made them there sees them.
+TILTCTL=$(realpath "$TILTCTL")
+cd "$DIR"
+"$TILTCTL" report cal.json set/*.csv known_*.csv -o report.html "$@"
