@@ -285,6 +285,17 @@ void manager::sensor_stopped()
 	notify_status();
 }
 
+void manager::sensor_stalled()
+{
+	live_ = {};
+	policy_.reset();
+	mark(policy_.update(live_));
+	if (alarm_line_)
+		alarm_line_->set(false);
+	changed();
+	notify_status();
+}
+
 void manager::arm_reconnect() { set_relative(reconnect_source_.get(), reconnect_interval); }
 
 void manager::on_reconnect()
@@ -294,8 +305,13 @@ void manager::on_reconnect()
 		// reports no events once the device is gone), so a second without
 		// samples makes us read on our own: the read reports the loss. A
 		// sensor that is only stalled reads nothing and starves the watchdog.
-		if (link_.stalled())
+		// Nothing even then: the stall shows (SensorState fault, no reading)
+		// until samples come again.
+		if (link_.stalled()) {
 			on_samples_ready();
+			if (link_.running() && link_.stalled() && link_.mark_stalled())
+				sensor_stalled();
+		}
 		if (link_.running())
 			arm_reconnect();
 		return;
@@ -325,6 +341,9 @@ void manager::on_samples_ready()
 		set_relative(sample_source_.get(), replay_tick);
 	}
 	const read_result r = link_.read(sink_, want);
+	// Told before the batch pings the watchdog again.
+	if (r.resumed)
+		notify_status();
 	after_batch(r.samples);
 	if (r.stopped)
 		sensor_stopped();
@@ -490,8 +509,10 @@ void manager::on_emit()
 void manager::notify_status()
 {
 	std::string status;
-	if (link_.running())
+	if (link_.delivering())
 		status = "Running: " + link_.description() + ", " + calibration_.calibration_state();
+	else if (link_.running())
+		status = "Stalled: no samples from " + link_.description() + ", waiting";
 	else
 		status = std::string("No sensor (") + to_string(link_.state()) + "), waiting";
 	sd_notify(0, ("STATUS=" + status).c_str());

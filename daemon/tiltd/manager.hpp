@@ -77,6 +77,7 @@ private:
 	void open_sensor();
 	void attach_sensor();
 	void sensor_stopped();
+	void sensor_stalled();
 	void build_pipeline();
 	void start_tracking();
 	void apply_settings(const settings &s);

@@ -83,6 +83,7 @@ void sensor_link::started(const settings &s)
 	realtime_offset_ns_.reset();
 	liveness_mark_ = samples_total_;
 	state_ = sensor_state::running;
+	stalled_ = false;
 	const std::string part = part_of(info);
 	const log_field f[] = {{"TILT_SENSOR", part}, {"TILT_BACKEND", to_string(s.backend)}};
 	log_message(LOG_INFO, "Sensor " + part + " running: " + info.description + ", " +
@@ -121,6 +122,11 @@ read_result sensor_link::read(const tilt::sample_sink &sink, std::size_t max)
 		return r;
 	}
 	samples_total_ += r.samples;
+	if (stalled_ && r.samples > 0) {
+		stalled_ = false;
+		r.resumed = true;
+		log_notice("Sensor delivers samples again");
+	}
 	if (st == tilt::read_status::device_lost) {
 		const log_field f[] = {{"TILT_SENSOR", backend_->info().model}};
 		log_message(LOG_WARNING, "Sensor lost; waiting for it to come back", f, 1);
@@ -139,6 +145,16 @@ bool sensor_link::stalled()
 	const bool none = samples_total_ == liveness_mark_;
 	liveness_mark_ = samples_total_;
 	return none;
+}
+
+bool sensor_link::mark_stalled()
+{
+	if (stalled_ || !running())
+		return false;
+	stalled_ = true;
+	const log_field f[] = {{"TILT_SENSOR", backend_->info().model}};
+	log_message(LOG_WARNING, "Sensor stalled: no samples; waiting for them", f, 1);
+	return true;
 }
 
 std::size_t sensor_link::owed(std::chrono::nanoseconds now, std::size_t max)

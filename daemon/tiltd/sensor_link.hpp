@@ -23,7 +23,8 @@ namespace tiltd {
 enum class sensor_state {
 	no_sensor, // none found, lost, or the source ended; retried every second
 	running,   // samples flow
-	fault,     // reading failed (a driver error); reopened every second
+	fault,     // reading failed (a driver error), reopened every second; or
+		   // stalled: open, but no sample for a liveness period
 };
 [[nodiscard]] const char *to_string(sensor_state s);
 
@@ -42,6 +43,7 @@ enum class pacing {
 struct read_result {
 	std::size_t samples = 0;
 	bool stopped = false; // the link is no longer running; state() says why
+	bool resumed = false; // the first samples after a stall
 };
 
 class sensor_link {
@@ -61,6 +63,10 @@ public:
 
 	// Liveness: true when no sample arrived since the previous call.
 	[[nodiscard]] bool stalled();
+	// The manager found no sample for a liveness period even after reading:
+	// SensorState shows fault until samples come again (logged both ways).
+	// The backend stays open. True when the stall is new.
+	bool mark_stalled();
 
 	// pacing::timer: the samples the file's rate owes since the previous call.
 	[[nodiscard]] std::size_t owed(std::chrono::nanoseconds now, std::size_t max);
@@ -69,8 +75,14 @@ public:
 	// after each (re)connect. 0 before any sample.
 	[[nodiscard]] std::uint64_t to_realtime_us(std::chrono::nanoseconds sample_time) const;
 
-	[[nodiscard]] sensor_state state() const { return state_; }
+	// What SensorState shows: fault while stalled.
+	[[nodiscard]] sensor_state state() const
+	{
+		return stalled_ && state_ == sensor_state::running ? sensor_state::fault : state_;
+	}
+	// Open and read from, stalled or not.
 	[[nodiscard]] bool running() const { return state_ == sensor_state::running; }
+	[[nodiscard]] bool delivering() const { return running() && !stalled_; }
 	[[nodiscard]] tilt::backend *backend() const { return backend_.get(); }
 	[[nodiscard]] pacing wakeup() const { return pacing_; }
 	[[nodiscard]] int poll_fd() const { return backend_ ? backend_->poll_fd() : -1; }
@@ -88,6 +100,7 @@ private:
 	backend_factory factory_;
 	std::unique_ptr<tilt::backend> backend_;
 	sensor_state state_ = sensor_state::no_sensor;
+	bool stalled_ = false;
 	pacing pacing_ = pacing::always_ready;
 	std::uint64_t open_failures_ = 0;
 	std::uint64_t samples_total_ = 0;

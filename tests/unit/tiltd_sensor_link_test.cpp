@@ -92,6 +92,27 @@ TEST(TiltdSensorLink, OpensAndDeliversEverySample)
 	EXPECT_TRUE(link.stalled()) << "none since the previous check";
 }
 
+TEST(TiltdSensorLink, AStallShowsAsFaultUntilSamplesComeAgain)
+{
+	sensor_link link(unpaced());
+	ASSERT_TRUE(link.open(dummy("pitch=5")));
+	EXPECT_TRUE(link.mark_stalled());
+	EXPECT_EQ(link.state(), sensor_state::fault) << "marked stalled just above";
+	EXPECT_TRUE(link.running()) << "a stalled link stays open and is read";
+	EXPECT_FALSE(link.delivering());
+	EXPECT_FALSE(link.mark_stalled()) << "the same stall is not new";
+	const auto r = link.read([](const tilt::sample &) {}, 5);
+	EXPECT_EQ(r.samples, 5u);
+	EXPECT_TRUE(r.resumed);
+	EXPECT_FALSE(r.stopped);
+	EXPECT_EQ(link.state(), sensor_state::running);
+	EXPECT_TRUE(link.delivering());
+	EXPECT_FALSE(link.read([](const tilt::sample &) {}, 5).resumed) << "only the first read after it";
+	EXPECT_TRUE(link.mark_stalled()) << "a new stall";
+	ASSERT_TRUE(link.reconnect(dummy("pitch=5")));
+	EXPECT_EQ(link.state(), sensor_state::running) << "a reconnect starts afresh";
+}
+
 TEST(TiltdSensorLink, AFactoryThatThrowsLeavesNoSensor)
 {
 	sensor_link link([](const settings &) -> std::unique_ptr<tilt::backend> {
