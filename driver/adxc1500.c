@@ -1611,6 +1611,11 @@ static int adxc1500_spi_probe(struct spi_device *spi)
 	if (!info)
 		return dev_err_probe(&spi->dev, -ENODEV, "no chip data\n");
 
+	/* DRDY paces and timestamps the samples: a part without it is miswired */
+	if (spi->irq <= 0)
+		return dev_err_probe(&spi->dev, -EINVAL,
+				     "no DRDY interrupt (the interrupts property)\n");
+
 	indio_dev = devm_iio_device_alloc(&spi->dev, sizeof(*st));
 	if (!indio_dev)
 		return -ENOMEM;

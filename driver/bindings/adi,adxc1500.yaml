@@ -54,6 +54,7 @@ properties:
 required:
   - compatible
   - reg
+  - interrupts
   - spi-cpol
   - spi-cpha
 

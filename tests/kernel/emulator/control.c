@@ -314,11 +314,12 @@ static int adxc_stats_show(struct seq_file *s, void *unused)
 	struct adxc_emul *emul = s->private;
 	struct adxc_emul_stats st;
 	unsigned long flags;
-	bool booting;
+	bool booting, reset_line;
 
 	raw_spin_lock_irqsave(&emul->lock, flags);
 	st = emul->stats;
 	booting = adxc_model_booting(emul, ktime_get());
+	reset_line = emul->env.reset_line;
 	raw_spin_unlock_irqrestore(&emul->lock, flags);
 
 	seq_printf(s, "frames %llu\n", st.frames);
@@ -334,6 +335,8 @@ static int adxc_stats_show(struct seq_file *s, void *unused)
 	seq_printf(s, "booting %d\n", booting);
 	seq_printf(s, "drdy_irq_type %u\n",
 		   READ_ONCE(emul->irq_type[ADXC_HWIRQ_DRDY]));
+	seq_printf(s, "reset_pulses %llu\n", st.reset_pulses);
+	seq_printf(s, "reset_line %d\n", reset_line);
 	return 0;
 }
 DEFINE_SHOW_ATTRIBUTE(adxc_stats);

@@ -14,6 +14,8 @@
 #include <linux/interrupt.h>
 #include <linux/irq.h>
 #include <linux/irqdomain.h>
+#include <linux/platform_device.h>
+#include <linux/property.h>
 
 #include "compat.h"
 #include "emul.h"
@@ -50,7 +52,8 @@ static int adxc_irq_map(struct irq_domain *d, unsigned int virq,
 
 static const struct irq_domain_ops adxc_irq_ops = {
 	.map = adxc_irq_map,
-	.xlate = irq_domain_xlate_onecell,
+	/* a tree's consumers may give the trigger type (#interrupt-cells = 2) */
+	.xlate = irq_domain_xlate_onetwocell,
 };
 
 unsigned int adxc_irq_virq(struct adxc_emul *emul, enum adxc_hwirq hwirq)
@@ -142,17 +145,22 @@ int adxc_irq_init(struct adxc_emul *emul)
 		[ADXC_HWIRQ_DRDY] = IRQ_TYPE_EDGE_RISING,	/* CONFIG default */
 		[ADXC_HWIRQ_BUTTON] = IRQ_TYPE_EDGE_BOTH,
 	};
+	struct fwnode_handle *fwnode;
 	unsigned int hw, virq;
 	int ret;
 
 	adxc_hrtimer_setup(&emul->timer, adxc_drdy_tick, CLOCK_MONOTONIC,
 			   HRTIMER_MODE_REL_HARD);
 
-	emul->irq_fwnode = irq_domain_alloc_named_fwnode("adxc150x-emul");
-	if (!emul->irq_fwnode)
-		return -ENOMEM;
-	emul->irq_domain = irq_domain_create_linear(emul->irq_fwnode,
-						    ADXC_HWIRQ_NUM,
+	/* From a tree the domain is its node's, for the consumers' interrupts */
+	fwnode = dev_fwnode(&emul->pdev->dev);
+	if (!fwnode) {
+		emul->irq_fwnode = irq_domain_alloc_named_fwnode("adxc150x-emul");
+		if (!emul->irq_fwnode)
+			return -ENOMEM;
+		fwnode = emul->irq_fwnode;
+	}
+	emul->irq_domain = irq_domain_create_linear(fwnode, ADXC_HWIRQ_NUM,
 						    &adxc_irq_ops, emul);
 	if (!emul->irq_domain) {
 		ret = -ENOMEM;
@@ -164,7 +172,9 @@ int adxc_irq_init(struct adxc_emul *emul)
 			ret = -ENOSPC;
 			goto err_domain;
 		}
-		irq_set_irq_type(virq, types[hw]);
+		/* a tree's consumer gives the type, which must not clash */
+		if (!emul->from_tree)
+			irq_set_irq_type(virq, types[hw]);
 	}
 	return 0;
 
@@ -172,7 +182,8 @@ err_domain:
 	adxc_irq_exit(emul);
 	return ret;
 err_fwnode:
-	irq_domain_free_fwnode(emul->irq_fwnode);
+	if (emul->irq_fwnode)
+		irq_domain_free_fwnode(emul->irq_fwnode);
 	emul->irq_fwnode = NULL;
 	return ret;
 }
@@ -188,6 +199,7 @@ void adxc_irq_exit(struct adxc_emul *emul)
 	}
 	irq_domain_remove(emul->irq_domain);
 	emul->irq_domain = NULL;
-	irq_domain_free_fwnode(emul->irq_fwnode);
+	if (emul->irq_fwnode)
+		irq_domain_free_fwnode(emul->irq_fwnode);
 	emul->irq_fwnode = NULL;
 }

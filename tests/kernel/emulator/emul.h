@@ -114,6 +114,7 @@ enum adxc_waveform {
 enum adxc_gpio_line {
 	ADXC_GPIO_ALARM,
 	ADXC_GPIO_BUTTON,
+	ADXC_GPIO_RESET,	/* the part's RST input, active low */
 	ADXC_GPIO_NUM
 };
 
@@ -135,6 +136,7 @@ struct adxc_emul_stats {
 	u64 drdy_dropped;
 	u64 samples;
 	u64 resets;
+	u64 reset_pulses;		/* RST released after being held low */
 };
 
 /*
@@ -209,12 +211,16 @@ struct adxc_emul_env {
 	u16 serial_num;			/* 0: the part's own */
 	bool button;
 	bool alarm;
+	bool reset_line;		/* RST level: false holds the part in reset */
 };
 
 struct adxc_emul {
 	struct platform_device *pdev;
+	/* The device tree describes the emulator (emul_of.c owns pdev) */
+	bool from_tree;
 	struct spi_controller *ctlr;
 	struct spi_device *spi;		/* the attached part, NULL if none */
+	struct spi_device *tree_spi;	/* the part the tree describes */
 	struct dentry *debugfs;
 
 	struct fwnode_handle *irq_fwnode;
@@ -277,6 +283,14 @@ void adxc_record_exit(struct adxc_emul *emul);
 void adxc_record_locked(struct adxc_log *log, ktime_t now, u16 cntr, u16 status,
 			u16 flags);
 void adxc_record_debugfs(struct adxc_emul *emul);
+
+/* main.c: everything after the platform device exists, and its undoing */
+int adxc_emul_start(struct adxc_emul *emul);
+void adxc_emul_stop(struct adxc_emul *emul);
+
+/* emul_of.c: -ENODEV when no device-tree node describes the emulator */
+int adxc_of_init(struct adxc_emul *emul);
+void adxc_of_exit(struct adxc_emul *emul);
 
 /* control.c */
 void adxc_control_init(struct adxc_emul *emul);

@@ -4,7 +4,10 @@
  * alarm output and push button, for tiltd. Line 0 `tilt-alarm` is an output
  * driven by the host (read back through debugfs `alarm`), line 1
  * `tilt-button` an input set through debugfs `button`, with an edge
- * interrupt so that a gpiod edge-event request works.
+ * interrupt so that a gpiod edge-event request works. Line 2 `tilt-reset`
+ * is the part's RST input (active low, an output of the host): releasing
+ * it restarts the part as a power-up does (the 50 ms boot), and the
+ * releases are counted (stats `reset_pulses`).
  */
 #include <linux/gpio/driver.h>
 #include <linux/platform_device.h>
@@ -14,12 +17,13 @@
 static const char * const adxc_gpio_names[ADXC_GPIO_NUM] = {
 	[ADXC_GPIO_ALARM] = "tilt-alarm",
 	[ADXC_GPIO_BUTTON] = "tilt-button",
+	[ADXC_GPIO_RESET] = "tilt-reset",
 };
 
 static int adxc_gpio_get_direction(struct gpio_chip *gc, unsigned int offset)
 {
-	return offset == ADXC_GPIO_ALARM ? GPIO_LINE_DIRECTION_OUT :
-					   GPIO_LINE_DIRECTION_IN;
+	return offset == ADXC_GPIO_BUTTON ? GPIO_LINE_DIRECTION_IN :
+					    GPIO_LINE_DIRECTION_OUT;
 }
 
 static int adxc_gpio_direction_input(struct gpio_chip *gc, unsigned int offset)
@@ -32,17 +36,25 @@ static void adxc_gpio_set(struct gpio_chip *gc, unsigned int offset, int value)
 	struct adxc_emul *emul = gpiochip_get_data(gc);
 	unsigned long flags;
 
-	if (offset != ADXC_GPIO_ALARM)
-		return;
 	raw_spin_lock_irqsave(&emul->lock, flags);
-	emul->env.alarm = value;
+	if (offset == ADXC_GPIO_ALARM) {
+		emul->env.alarm = value;
+	} else if (offset == ADXC_GPIO_RESET) {
+		if (value && !emul->env.reset_line) {
+			/* released: the part boots as after power-up */
+			adxc_model_power_up(emul, emul->model.part, ktime_get());
+			adxc_drdy_rearm_locked(emul);
+			emul->stats.reset_pulses++;
+		}
+		emul->env.reset_line = value;
+	}
 	raw_spin_unlock_irqrestore(&emul->lock, flags);
 }
 
 static int adxc_gpio_direction_output(struct gpio_chip *gc,
 				      unsigned int offset, int value)
 {
-	if (offset != ADXC_GPIO_ALARM)
+	if (offset == ADXC_GPIO_BUTTON)
 		return -EINVAL;
 	adxc_gpio_set(gc, offset, value);
 	return 0;
@@ -55,7 +67,17 @@ static int adxc_gpio_get(struct gpio_chip *gc, unsigned int offset)
 	int value;
 
 	raw_spin_lock_irqsave(&emul->lock, flags);
-	value = offset == ADXC_GPIO_ALARM ? emul->env.alarm : emul->env.button;
+	switch (offset) {
+	case ADXC_GPIO_ALARM:
+		value = emul->env.alarm;
+		break;
+	case ADXC_GPIO_RESET:
+		value = emul->env.reset_line;
+		break;
+	default:
+		value = emul->env.button;
+		break;
+	}
 	raw_spin_unlock_irqrestore(&emul->lock, flags);
 	return value;
 }

@@ -29,27 +29,18 @@ static void adxc_env_defaults(struct adxc_emul_env *env)
 	env->sweep_period = 2000;
 }
 
-static int __init adxc_emul_init(void)
+/*
+ * Everything after the platform device exists, whether the module made it
+ * (no device tree) or the tree did (emul_of.c)
+ */
+int adxc_emul_start(struct adxc_emul *emul)
 {
-	struct adxc_emul *emul = &adxc_emul_dev;
 	int ret;
 
-	if (part != 1500 && part != 1501)
-		return -EINVAL;
-
-	mutex_init(&emul->ctl_lock);
-	raw_spin_lock_init(&emul->lock);
-	adxc_env_defaults(&emul->env);
-
-	emul->pdev = platform_device_register_simple("adxc150x-emul",
-						     PLATFORM_DEVID_NONE,
-						     NULL, 0);
-	if (IS_ERR(emul->pdev))
-		return PTR_ERR(emul->pdev);
-
+	emul->env.reset_line = true;	/* RST released */
 	ret = adxc_record_init(emul);
 	if (ret)
-		goto err_pdev;
+		return ret;
 	ret = adxc_irq_init(emul);
 	if (ret)
 		goto err_record;
@@ -79,16 +70,11 @@ err_irq:
 	adxc_irq_exit(emul);
 err_record:
 	adxc_record_exit(emul);
-err_pdev:
-	platform_device_unregister(emul->pdev);
 	return ret;
 }
-module_init(adxc_emul_init);
 
-static void __exit adxc_emul_exit(void)
+void adxc_emul_stop(struct adxc_emul *emul)
 {
-	struct adxc_emul *emul = &adxc_emul_dev;
-
 	adxc_control_exit(emul);
 	mutex_lock(&emul->ctl_lock);
 	adxc_spi_detach(emul);
@@ -97,6 +83,47 @@ static void __exit adxc_emul_exit(void)
 	adxc_gpio_exit(emul);
 	adxc_irq_exit(emul);
 	adxc_record_exit(emul);
+}
+
+static int __init adxc_emul_init(void)
+{
+	struct adxc_emul *emul = &adxc_emul_dev;
+	int ret;
+
+	if (part != 1500 && part != 1501)
+		return -EINVAL;
+
+	mutex_init(&emul->ctl_lock);
+	raw_spin_lock_init(&emul->lock);
+	adxc_env_defaults(&emul->env);
+
+	/* A device tree that describes the emulator brings its own device */
+	ret = adxc_of_init(emul);
+	if (ret != -ENODEV)
+		return ret;
+
+	emul->pdev = platform_device_register_simple("adxc150x-emul",
+						     PLATFORM_DEVID_NONE,
+						     NULL, 0);
+	if (IS_ERR(emul->pdev))
+		return PTR_ERR(emul->pdev);
+
+	ret = adxc_emul_start(emul);
+	if (ret)
+		platform_device_unregister(emul->pdev);
+	return ret;
+}
+module_init(adxc_emul_init);
+
+static void __exit adxc_emul_exit(void)
+{
+	struct adxc_emul *emul = &adxc_emul_dev;
+
+	if (emul->from_tree) {
+		adxc_of_exit(emul);
+		return;
+	}
+	adxc_emul_stop(emul);
 	platform_device_unregister(emul->pdev);
 }
 module_exit(adxc_emul_exit);

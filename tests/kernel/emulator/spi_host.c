@@ -244,20 +244,14 @@ out:
 	return 0;
 }
 
-int adxc_spi_register(struct adxc_emul *emul)
+static struct spi_controller *adxc_spi_new_controller(struct adxc_emul *emul)
 {
 	struct spi_controller *ctlr;
 	int ret;
 
-	ret = software_node_register(&adxc_swnode);
-	if (ret)
-		return ret;
-
 	ctlr = adxc_spi_alloc_host(&emul->pdev->dev);
-	if (!ctlr) {
-		ret = -ENOMEM;
-		goto err_node;
-	}
+	if (!ctlr)
+		return ERR_PTR(-ENOMEM);
 	ctlr->bus_num = -1;
 	ctlr->num_chipselect = 1;
 	/* Accept what the part does not, so a wrong setting is seen as such */
@@ -267,18 +261,78 @@ int adxc_spi_register(struct adxc_emul *emul)
 	ctlr->max_speed_hz = ADXC_SPI_CTLR_MAX_HZ;
 	ctlr->transfer_one_message = adxc_transfer_one_message;
 	spi_controller_set_devdata(ctlr, emul);
+	/* From a tree, its node's children are the devices on the bus */
+	device_set_node(&ctlr->dev, dev_fwnode(&emul->pdev->dev));
 
 	ret = spi_register_controller(ctlr);
 	if (ret) {
 		spi_controller_put(ctlr);
-		goto err_node;
+		return ERR_PTR(ret);
+	}
+	return ctlr;
+}
+
+static int adxc_spi_first_child(struct device *dev, void *data)
+{
+	*(struct spi_device **)data = to_spi_device(dev);
+	return 1;
+}
+
+/*
+ * From a tree, the part is the node's child, which the SPI core instantiates
+ * when the controller registers: it is powered first, so the driver's probe
+ * finds it running, and it stays on the bus (attach and detach bind and
+ * unbind its driver, see adxc_spi_attach()).
+ */
+static int adxc_spi_register_tree(struct adxc_emul *emul)
+{
+	struct spi_controller *ctlr;
+	struct spi_device *spi = NULL;
+	unsigned long flags;
+
+	raw_spin_lock_irqsave(&emul->lock, flags);
+	adxc_model_power_up(emul, emul->env.next_part, ktime_get());
+	raw_spin_unlock_irqrestore(&emul->lock, flags);
+	adxc_drdy_start(emul);
+
+	ctlr = adxc_spi_new_controller(emul);
+	if (IS_ERR(ctlr)) {
+		adxc_drdy_stop(emul);
+		return PTR_ERR(ctlr);
+	}
+	device_for_each_child(&ctlr->dev, &spi, adxc_spi_first_child);
+	if (!spi) {
+		dev_err(&emul->pdev->dev, "no SPI device node under %pOF\n",
+			emul->pdev->dev.of_node);
+		spi_unregister_controller(ctlr);
+		adxc_drdy_stop(emul);
+		return -ENODEV;
+	}
+	emul->ctlr = ctlr;
+	emul->tree_spi = spi;
+	emul->spi = spi;
+	return 0;
+}
+
+int adxc_spi_register(struct adxc_emul *emul)
+{
+	struct spi_controller *ctlr;
+	int ret;
+
+	if (emul->from_tree)
+		return adxc_spi_register_tree(emul);
+
+	ret = software_node_register(&adxc_swnode);
+	if (ret)
+		return ret;
+
+	ctlr = adxc_spi_new_controller(emul);
+	if (IS_ERR(ctlr)) {
+		software_node_unregister(&adxc_swnode);
+		return PTR_ERR(ctlr);
 	}
 	emul->ctlr = ctlr;
 	return 0;
-
-err_node:
-	software_node_unregister(&adxc_swnode);
-	return ret;
 }
 
 void adxc_spi_unregister(struct adxc_emul *emul)
@@ -286,7 +340,9 @@ void adxc_spi_unregister(struct adxc_emul *emul)
 	/* not devm-allocated: this also drops the last reference */
 	spi_unregister_controller(emul->ctlr);
 	emul->ctlr = NULL;
-	software_node_unregister(&adxc_swnode);
+	emul->tree_spi = NULL;
+	if (!emul->from_tree)
+		software_node_unregister(&adxc_swnode);
 }
 
 /* Powers the part up and puts it on the bus; ctl_lock held */
@@ -316,6 +372,13 @@ int adxc_spi_attach(struct adxc_emul *emul)
 
 	/* The chip runs before the driver's probe talks to it */
 	adxc_drdy_start(emul);
+	if (emul->from_tree) {
+		/* the tree's device is there: its driver binds again */
+		emul->spi = emul->tree_spi;
+		if (device_attach(&emul->spi->dev) < 0)
+			dev_warn(&emul->pdev->dev, "no driver bound to the part\n");
+		return 0;
+	}
 	spi = spi_new_device(emul->ctlr, &bi);
 	if (!spi) {
 		adxc_drdy_stop(emul);
@@ -330,7 +393,10 @@ void adxc_spi_detach(struct adxc_emul *emul)
 {
 	if (!emul->spi)
 		return;
-	spi_unregister_device(emul->spi);
+	if (emul->from_tree)
+		device_release_driver(&emul->spi->dev);
+	else
+		spi_unregister_device(emul->spi);
 	emul->spi = NULL;
 	adxc_drdy_stop(emul);
 }
