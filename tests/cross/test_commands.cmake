@@ -3,9 +3,10 @@
 # the man page and completion checks). Natively the binary itself. Cross-compiled,
 # CTest puts CMAKE_CROSSCOMPILING_EMULATOR only before a test's own executable, not
 # before one a script starts, so the scripts get a wrapper that runs tiltctl
-# through the emulator.
+# through the emulator, named tiltctl in a directory of its own (completion.sh puts
+# that directory on PATH and the completion runs "tiltctl --help").
 if(CMAKE_CROSSCOMPILING_EMULATOR)
-  set(TILTCTL_TEST_COMMAND ${CMAKE_BINARY_DIR}/bin/tiltctl-emulated)
+  set(TILTCTL_TEST_COMMAND ${CMAKE_BINARY_DIR}/emulated/tiltctl)
   set(emulator "")
   foreach(word IN LISTS CMAKE_CROSSCOMPILING_EMULATOR)
     string(APPEND emulator "'${word}' ")
