@@ -10,6 +10,7 @@
 #   make test-kernel  the driver's tests inside real kernels under QEMU
 #   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); not in make test yet
 #   make test-sanitize unit + D-Bus tests under ASan+UBSan; tiltd under valgrind; not in make test yet
+#   make test-reliability kill -9 inside every atomic write (1000x), full and read-only state dirs
 #   make test-report  tiltctl report rendered in headless Chromium, its plots checked; not in make test yet
 #   make demo         the main job, on the simulated sensor
 #   make bench        accuracy Monte Carlo and performance figures (printed, never asserted)
@@ -30,7 +31,7 @@ TEST_FUZZ_SECONDS ?= 20
 ASAN_BUILD   ?= build-asan
 
 .PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel \
-        lint-driver demo bench install clean fuzz test-sanitize test-report
+        lint-driver demo bench install clean fuzz test-sanitize test-reliability test-report
 
 # The driver is built too when this machine already has kernel headers;
 # `make driver` installs them (the kernel package set) and builds it.
@@ -79,6 +80,12 @@ fuzz:
 test-sanitize: userspace
 	@bash scripts/deps.sh dbus sanitize
 	bash scripts/sanitize.sh $(ASAN_BUILD) $(BUILD)
+
+# Power loss (kill -9 at random moments inside tiltd's Commit, tiltctl calibrate
+# and export) and a full or read-only state directory (tests/reliability/).
+test-reliability: userspace
+	@bash scripts/deps.sh dbus
+	bash tests/reliability/run.sh $(BUILD)
 
 # A report of a calibrated simulated part in headless Chromium: every plot drawn
 # (tests/report/browser.sh). The report's CLI cases run in test-unit.

@@ -9,6 +9,8 @@
 #include "arguments.hpp"
 #include "bus_errors.hpp"
 #include "log.hpp"
+#include "offset_tracking.hpp"
+#include "tilt/atomic_file.hpp"
 #include "tilt/error.hpp"
 #include "tilt/orientation_check.hpp"
 #include "tilt/store.hpp"
@@ -98,6 +100,13 @@ void calibration_service::load()
 {
 	const auto path = calibration_path();
 	refusal_.clear();
+	// A write cut short by a power loss (or kill -9) leaves its temp file beside
+	// the intact file; nothing reads it, but repeated losses would fill the state
+	// directory. tiltd is its only writer and writes nothing at this moment.
+	for (const auto &written : {path, path.parent_path() / offset_tracker_file})
+		if (const std::size_t n = tilt::remove_stale_temp_files(written))
+			log_notice("Removed " + std::to_string(n) + " temp file(s) of " + written.string() +
+				   " left by an interrupted write");
 	std::error_code ec;
 	const tilt::backend *b = link_.backend();
 	if (!b || !std::filesystem::exists(path, ec)) {
@@ -144,18 +153,26 @@ void calibration_service::load()
 void calibration_service::save_and_apply(const tilt::calibration &cal)
 {
 	const auto path = calibration_path();
+	std::filesystem::path aside;
 	try {
 		std::filesystem::create_directories(path.parent_path());
+		// The refused file is kept under another name: a second link to it, so
+		// that a store failing below (a full or read-only disk) leaves the state
+		// directory, and CalibrationState, as they were.
 		if (!refusal_.empty() && std::filesystem::exists(path)) {
-			const auto aside = free_aside_path(path);
-			std::filesystem::rename(path, aside);
-			log_notice("Moved the refused calibration file aside to " + aside.string());
+			aside = free_aside_path(path);
+			std::filesystem::create_hard_link(path, aside);
 		}
-		refusal_.clear();
 		tilt::save_calibration(path, cal);
 	} catch (const std::exception &e) {
+		std::error_code ec;
+		if (!aside.empty() && std::filesystem::equivalent(path, aside, ec))
+			std::filesystem::remove(aside, ec);
 		throw bus_error(error::store_failed, std::string("cannot store the calibration: ") + e.what());
 	}
+	if (!aside.empty())
+		log_notice("Moved the refused calibration file aside to " + aside.string());
+	refusal_.clear();
 	apply(cal);
 	const log_field f[] = {{"TILT_CALIBRATION", path.string()}};
 	log_message(LOG_NOTICE, "Committed calibration " + calibration_state() + " to " + path.string(), f, 1);

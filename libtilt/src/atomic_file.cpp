@@ -54,6 +54,27 @@ std::filesystem::path directory_of(const std::filesystem::path &target)
 	return target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
 }
 
+// What atomic_file names its temp files after `target`: "." + name + ".tmp-" and
+// six characters of random_suffix()'s alphabet.
+constexpr std::size_t suffix_length = 6;
+
+std::string temp_stem(const std::filesystem::path &target)
+{
+	return "." + target.filename().string() + ".tmp-";
+}
+
+bool is_temp_name(const std::string &name, const std::string &stem)
+{
+	if (name.size() != stem.size() + suffix_length || name.compare(0, stem.size(), stem) != 0)
+		return false;
+	for (std::size_t i = stem.size(); i < name.size(); ++i) {
+		const char c = name[i];
+		if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9')))
+			return false;
+	}
+	return true;
+}
+
 // Writes the stream's bytes to the temp file; remembers the first error.
 class fd_buffer final : public std::streambuf {
 public:
@@ -143,7 +164,7 @@ atomic_file::atomic_file(std::filesystem::path target, mode_t mode) : impl_(std:
 	d.target = std::move(target);
 	check_replaceable(d.target);
 	const auto dir = directory_of(d.target);
-	const std::string stem = "." + d.target.filename().string() + ".tmp-";
+	const std::string stem = temp_stem(d.target);
 	for (int attempt = 0; !d.fd; ++attempt) {
 		d.temp = dir / (stem + random_suffix());
 		// O_EXCL: a name that exists, a planted symlink included, is never opened.
@@ -225,6 +246,32 @@ void write_file_atomically(const std::filesystem::path &target, std::string_view
 	atomic_file f(target, mode);
 	f.write(text);
 	f.commit();
+}
+
+std::size_t remove_stale_temp_files(const std::filesystem::path &target) noexcept
+{
+	std::size_t removed = 0;
+	try {
+		if (!target.has_filename())
+			return 0;
+		const std::string stem = temp_stem(target);
+		std::error_code ec;
+		for (std::filesystem::directory_iterator it(directory_of(target), ec), end; !ec && it != end;
+		     it.increment(ec)) {
+			const auto &p = it->path();
+			// Only regular files: a symlink or a directory by that name was not
+			// made by atomic_file (it creates O_EXCL|O_NOFOLLOW), so it stays.
+			std::error_code sec;
+			if (!is_temp_name(p.filename().string(), stem) || !it->is_regular_file(sec) ||
+			    it->is_symlink(sec))
+				continue;
+			if (::unlink(p.c_str()) == 0)
+				++removed;
+		}
+	} catch (...) {
+		// Allocation failure while listing: what is left stays for the next start.
+	}
+	return removed;
 }
 
 } // namespace tilt

@@ -250,3 +250,31 @@ TEST(AtomicFile, TargetTurnedIntoAFifoBeforeCommitIsRefused)
 	EXPECT_THROW(f.commit(), file_error);
 	EXPECT_TRUE(fs::is_fifo(fs::symlink_status(d / "out")));
 }
+
+// What a writer killed inside its write leaves (tests/reliability/power_loss_test.sh
+// kills tiltd there 1000 times): only the temp files of that target go, nothing else.
+TEST(AtomicFile, StaleTempFilesOfTheTargetAreRemovedAndNothingElse)
+{
+	temp_dir d;
+	spit(d / "cal.json", "old");
+	spit(d / ".cal.json.tmp-aB3xY9", "torn ne");   // a killed write of cal.json
+	spit(d / ".cal.json.tmp-Zz0000", "");          // killed before its first byte
+	spit(d / ".other.json.tmp-aB3xY9", "other");   // another file's: kept
+	spit(d / ".cal.json.tmp-aB3xY99", "7 chars");  // not a temp name: kept
+	spit(d / ".cal.json.tmp-aB3x.9", "not alnum"); // not a temp name: kept
+	fs::create_directory(d / ".cal.json.tmp-dirdir");
+	fs::create_symlink(d / "cal.json", d / ".cal.json.tmp-linkto");
+
+	EXPECT_EQ(remove_stale_temp_files(d / "cal.json"), 2u);
+	EXPECT_EQ(d.entries(), (strings{".cal.json.tmp-aB3x.9", ".cal.json.tmp-aB3xY99", ".cal.json.tmp-dirdir",
+					".cal.json.tmp-linkto", ".other.json.tmp-aB3xY9", "cal.json"}));
+	EXPECT_EQ(slurp(d / "cal.json"), "old");
+	EXPECT_EQ(remove_stale_temp_files(d / "cal.json"), 0u);
+	EXPECT_EQ(remove_stale_temp_files(d / "no-such-dir" / "cal.json"), 0u);
+
+	// The names atomic_file uses are the ones it removes.
+	atomic_file f(d / "cal.json");
+	f.write("new");
+	EXPECT_EQ(remove_stale_temp_files(d / "cal.json"), 1u);
+	EXPECT_FALSE(fs::exists(f.temp_path()));
+}

@@ -3,7 +3,9 @@
 // simulated part, its replies, errors, the store file and the hooks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -12,7 +14,9 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "bus_errors.hpp"
@@ -244,6 +248,140 @@ TEST_F(service_test, AWaitingCaptureIsCancelledWhenTheServiceGoes)
 	}
 	EXPECT_EQ(a.error_name, error::cancelled);
 	EXPECT_EQ(a.message, "tiltd is stopping");
+}
+
+// --- a store that cannot be written (full disk), and interrupted writes -----------
+
+namespace {
+
+std::string slurp(const fs::path &p)
+{
+	std::ifstream in(p, std::ios::binary);
+	return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Every file this process writes while it lives is cut at `bytes` (EFBIG), as a
+// full disk cuts a write: the store's temp file fails, what is on disk stays.
+class file_size_limit {
+public:
+	explicit file_size_limit(rlim_t bytes) : previous_(std::signal(SIGXFSZ, SIG_IGN))
+	{
+		::getrlimit(RLIMIT_FSIZE, &saved_);
+		rlimit small = saved_;
+		small.rlim_cur = bytes;
+		::setrlimit(RLIMIT_FSIZE, &small);
+	}
+	~file_size_limit()
+	{
+		::setrlimit(RLIMIT_FSIZE, &saved_);
+		std::signal(SIGXFSZ, previous_);
+	}
+	file_size_limit(const file_size_limit &) = delete;
+	file_size_limit &operator=(const file_size_limit &) = delete;
+
+private:
+	rlimit saved_{};
+	void (*previous_)(int);
+};
+
+std::vector<std::string> names_in(const fs::path &dir)
+{
+	std::vector<std::string> out;
+	for (const auto &e : fs::directory_iterator(dir))
+		out.push_back(e.path().filename().string());
+	std::sort(out.begin(), out.end());
+	return out;
+}
+
+} // namespace
+
+TEST_F(service_test, ACommitThatCannotBeStoredIsStoreFailedAndChangesNothing)
+{
+	start("pitch=0,roll=0");
+	answer a;
+	service_.capture("level", 300, std::make_unique<recording_reply>(a));
+	run_samples(4000);
+	ASSERT_TRUE(a.position.has_value());
+	(void)service_.compute("zero");
+	service_.commit();
+	const std::string old_file = slurp(service_.calibration_path());
+	const std::string old_active = service_.export_calibration();
+
+	service_.reset(false);
+	answer b;
+	service_.capture("level", 300, std::make_unique<recording_reply>(b));
+	run_samples(4000);
+	ASSERT_TRUE(b.position.has_value());
+	(void)service_.compute("zero");
+	const std::size_t applied = applied_;
+	std::string name, message;
+	{
+		const file_size_limit full(100); // the file is about 1 kB
+		try {
+			service_.commit();
+		} catch (const bus_error &e) {
+			name = e.name();
+			message = e.what();
+		}
+	}
+	EXPECT_EQ(name, error::store_failed);
+	EXPECT_NE(message.find("File too large"), std::string::npos) << message;
+	EXPECT_EQ(slurp(service_.calibration_path()), old_file) << "the file on disk is the old one";
+	EXPECT_EQ(service_.export_calibration(), old_active) << "the old calibration stays applied";
+	EXPECT_EQ(applied_, applied) << "the pipeline is not told of a calibration that was not stored";
+	EXPECT_EQ(service_.calibration_state(), "zero");
+	EXPECT_TRUE(service_.pending()) << "the new one is still pending: Commit can be retried";
+	EXPECT_EQ(names_in(dir_), std::vector<std::string>{"calibration.json"}) << "no temp file left";
+
+	service_.commit(); // room again
+	EXPECT_NE(slurp(service_.calibration_path()), old_file);
+	EXPECT_EQ(slurp(service_.calibration_path()), service_.export_calibration());
+}
+
+// Before: the refused file was renamed aside before the store was written, so a
+// failing store left no calibration.json and CalibrationState "uncalibrated".
+TEST_F(service_test, ACommitThatCannotBeStoredLeavesARefusedFileWhereItWas)
+{
+	fs::create_directories(dir_);
+	std::ofstream(dir_ / "calibration.json") << "{ not a calibration";
+	start("pitch=0,roll=0");
+	const std::string refused = service_.calibration_state();
+	ASSERT_EQ(refused.rfind("refused: ", 0), 0u) << refused;
+	answer a;
+	service_.capture("level", 300, std::make_unique<recording_reply>(a));
+	run_samples(4000);
+	ASSERT_TRUE(a.position.has_value());
+	(void)service_.compute("zero");
+	std::string name;
+	{
+		const file_size_limit full(10);
+		try {
+			service_.commit();
+		} catch (const bus_error &e) {
+			name = e.name();
+		}
+	}
+	EXPECT_EQ(name, error::store_failed);
+	EXPECT_EQ(slurp(dir_ / "calibration.json"), "{ not a calibration");
+	EXPECT_EQ(names_in(dir_), std::vector<std::string>{"calibration.json"}) << "nothing moved aside";
+	EXPECT_EQ(service_.calibration_state(), refused);
+
+	service_.commit();
+	EXPECT_EQ(slurp(dir_ / "calibration.json.refused"), "{ not a calibration");
+	EXPECT_EQ(service_.calibration_state(), "zero");
+}
+
+// A Commit killed inside its write leaves a temp file (tests/reliability kills
+// tiltd there): the next start removes it, and the tracker's too.
+TEST_F(service_test, LoadRemovesTempFilesLeftByAnInterruptedWrite)
+{
+	fs::create_directories(dir_);
+	std::ofstream(dir_ / ".calibration.json.tmp-Ab12Cd") << "{ half a calib";
+	std::ofstream(dir_ / ".offset_tracker.json.tmp-xY34zW") << "";
+	std::ofstream(dir_ / "notes.txt") << "the operator's";
+	start("pitch=0,roll=0");
+	EXPECT_EQ(names_in(dir_), std::vector<std::string>{"notes.txt"});
+	EXPECT_EQ(service_.calibration_state(), "uncalibrated");
 }
 
 // --- the part's identity (tilt/part_identity.hpp) against the stored file ---------

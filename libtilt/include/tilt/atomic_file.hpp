@@ -14,6 +14,7 @@
 // symlink to a regular file is itself replaced by the new file, as rename() does.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <iosfwd>
 #include <memory>
@@ -57,5 +58,14 @@ private:
 // One call for text that is complete in memory.
 void write_file_atomically(const std::filesystem::path &target, std::string_view text,
 			   mode_t mode = 0644);
+
+// A writer killed inside its write (kill -9, power loss) leaves its temp file
+// behind: the target is intact and nothing reads the temp file, but losses that
+// repeat would fill the directory. This removes the regular files named like
+// `target`'s temp files (".NAME.tmp-XXXXXX") and returns how many it removed.
+// Only for a directory whose writer is the caller (tiltd's state directory, at
+// start and reload): another process's write in progress would be cut short
+// (its rename then fails; its target stays as it was). Never throws.
+std::size_t remove_stale_temp_files(const std::filesystem::path &target) noexcept;
 
 } // namespace tilt
