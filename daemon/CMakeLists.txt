@@ -6,6 +6,12 @@ target_link_libraries(tiltctl PRIVATE tilt CLI11::CLI11 PkgConfig::LIBSYSTEMD)
 target_include_directories(tiltctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 install(TARGETS tiltctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# What tiltd and tilt-mqtt share beside the API header: the property values, the
+# publish policy (rate of change, deadbands) and the sd-bus/sd-event owners.
+add_library(tilt1_common STATIC common/property_values.cpp common/publish_policy.cpp)
+target_include_directories(tilt1_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(tilt1_common PUBLIC tilt PkgConfig::LIBSYSTEMD)
+
 file(GLOB TILTD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/*.cpp)
 if(TILTD_SOURCES)
   # tiltd's logic lives in a library so the unit tests link the same code.
@@ -13,7 +19,7 @@ if(TILTD_SOURCES)
   add_library(tiltd_core STATIC ${TILTD_SOURCES})
   target_include_directories(tiltd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tiltd
                              ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  target_link_libraries(tiltd_core PUBLIC tilt CLI11::CLI11 PkgConfig::LIBSYSTEMD
+  target_link_libraries(tiltd_core PUBLIC tilt tilt1_common CLI11::CLI11 PkgConfig::LIBSYSTEMD
                         PkgConfig::LIBGPIODCXX PkgConfig::INIH)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)
     add_executable(tiltd ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)
@@ -21,4 +27,5 @@ if(TILTD_SOURCES)
     install(TARGETS tiltd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
   endif()
 endif()
+add_subdirectory(tilt-mqtt)
 install(FILES org.tiltd.Tilt1.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/dbus-1/interfaces)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Fails when tiltd.service's sandbox weakens: systemd-analyze's overall exposure
+# Fails when a unit's sandbox weakens (tiltd.service, tilt-mqtt.service): systemd-analyze's overall exposure
 # (0 = fully locked down, 10 = nothing) must stay at or below the limit.
 # For scale: iio-sensor-proxy 7.7, systemd-timesyncd 2.3, systemd-hostnamed 1.5.
 # usage: scripts/check-security.sh [UNIT_FILE] [LIMIT]

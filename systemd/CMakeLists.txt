@@ -13,3 +13,9 @@ install(FILES org.tiltd.Tilt1.service
 # The one settings file: daemon/tiltd.conf, next to the code that parses it and
 # checked by tests/unit/tiltd_config_test.cpp.
 install(FILES ${PROJECT_SOURCE_DIR}/daemon/tiltd.conf DESTINATION ${TILT_SYSCONFDIR}/tiltd)
+# tilt-mqtt, the MQTT bridge, when it is built: its unit and its example settings
+# (every default commented; tests/unit/test_mqtt_config.cpp checks it parses to the defaults).
+if(TARGET tilt-mqtt)
+  install(FILES tilt-mqtt.service DESTINATION ${TILT_SYSTEMD_UNITDIR})
+  install(FILES ${PROJECT_SOURCE_DIR}/daemon/tilt-mqtt/tilt-mqtt.conf DESTINATION ${TILT_SYSCONFDIR}/tilt-mqtt)
+endif()

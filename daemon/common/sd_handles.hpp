@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Owners for the sd-bus/sd-event handles tiltd holds: each releases its handle the
+// Owners for the sd-bus/sd-event handles tiltd and tilt-mqtt hold: each releases its handle the
 // way systemd's own _cleanup_ helpers do.
 #pragma once
 

@@ -2,6 +2,9 @@
 # The man pages, generated from their scdoc sources at build time.
 find_program(SCDOC scdoc REQUIRED)
 set(MAN_PAGES tiltd.8 tiltctl.1 tiltd.conf.5)
+if(TARGET tilt-mqtt)
+  list(APPEND MAN_PAGES tilt-mqtt.8)
+endif()
 set(MAN_OUTPUTS)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/man)
 foreach(page ${MAN_PAGES})
