@@ -79,9 +79,20 @@
     <property name="Sensor" type="s" access="read">
       <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>
+    <!-- Samples missing from the sensor's stream since it started (tiltd's
+         start, or the sensor's return after a loss): each gap between two
+         consecutive samples' timestamps beyond 1.5 sample periods counts the
+         periods it skipped (a kernel buffer that overflowed because tiltd did
+         not read in time, a lost burst). 0 while nothing is lost; a source
+         without timestamps or without a rate counts nothing. Announced with
+         the readings, so never more often than the publish rate. -->
+    <property name="SamplesDropped" type="t" access="read">
+      <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
+    </property>
     <!-- One consistent snapshot of every reading above, taken at one instant.
          Keys: Pitch, Roll, Accuracy, Temperature, YawRate, Stationary,
-         CalibrationState, SampleRate, Averaging, SensorState, Timestamp, Sensor. -->
+         CalibrationState, SampleRate, Averaging, SensorState, Timestamp, Sensor,
+         SamplesDropped. -->
     <method name="GetSnapshot">
       <arg name="snapshot" type="a{sv}" direction="out"/>
     </method>

@@ -100,7 +100,8 @@ every member.
 
 *org.tiltd.Tilt1*
 	Pitch, Roll, Accuracy (degrees), Temperature, YawRate, Stationary,
-	CalibrationState, SampleRate, Averaging, SensorState, Timestamp, Sensor;
+	CalibrationState, SampleRate, Averaging, SensorState, Timestamp, Sensor,
+	SamplesDropped (samples missing from the sensor's stream);
 	GetSnapshot returns them together. Anyone may read.
 
 *org.tiltd.Tilt1.Calibration*
