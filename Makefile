@@ -8,6 +8,7 @@
 #   make test-unit    GoogleTest suites and the CLI cases through CTest
 #   make test-dbus    tiltd on a private bus, real clients, the system integration files
 #   make test-kernel  the driver's tests inside real kernels under QEMU
+#   make test-kernel-arm64 the driver on arm64 (6.1) under QEMU, probed from a device tree
 #   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); not in make test yet
 #   make test-sanitize unit + D-Bus tests under ASan+UBSan; tiltd under valgrind; not in make test yet
 #   make test-reliability kill -9 inside every atomic write (1000x), full and read-only state dirs
@@ -30,7 +31,7 @@ FUZZ_SECONDS ?= 60
 TEST_FUZZ_SECONDS ?= 20
 ASAN_BUILD   ?= build-asan
 
-.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel \
+.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 \
         lint-driver demo bench install clean fuzz test-sanitize test-reliability test-report
 
 # The driver is built too when this machine already has kernel headers;
@@ -96,6 +97,12 @@ test-report: userspace
 test-kernel: userspace
 	@bash scripts/deps.sh kernel
 	bash tests/kernel/vm/run.sh
+
+# The driver on Debian's arm64 6.1 under qemu-system-aarch64, probed from a
+# device tree (tests/kernel/arm64/); not in make test yet.
+test-kernel-arm64:
+	@bash scripts/deps.sh kernel arm64vm
+	bash tests/kernel/arm64/run.sh
 
 # checkpatch --strict, W=1 and sparse against 6.1 and 6.12; the DT binding and overlay.
 lint-driver:

@@ -1675,6 +1675,14 @@ static int adxc1500_resume(struct device *dev)
 			return ret;
 	}
 
+	/*
+	 * DATA_CNTR restarted if the part lost power, and the samples of the
+	 * sleep were never read: what follows is a new session. DRDY is quiet
+	 * until the write below, so the trigger handler is not running.
+	 */
+	st->cntr_valid = false;
+	st->cntr_seq_n = 0;
+
 	/* Last, so that DRDY restarts on a fully configured part */
 	return adxc1500_write_reg(st, ADXC1500_CONFIG_REG, st->config);
 }

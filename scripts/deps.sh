@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # Install the Debian 12 packages a make target needs, and only those.
 #
-#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, bench, fuzz, sanitize, report, kernel, cross, all
+#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, bench, fuzz, sanitize, report, kernel, arm64vm, cross, all
 #
 #   userspace  build libtilt, tiltd, tiltctl; run the unit tests and make demo
 #   dbus       the D-Bus integration tests (make test-dbus)
@@ -14,6 +14,8 @@
 #              reads its screenshot
 #   kernel     the driver: build, lint and the tests inside QEMU (make driver,
 #              make lint-driver, make test-kernel)
+#   arm64vm    make test-kernel-arm64 (with kernel): the arm64 system emulator,
+#              the cross compiler for the modules, fdtoverlay/fdtput
 #   cross      make cross, make test-cross: the arm64 cross compilers and
 #              qemu-user (the arm64 libraries are unpacked into a sysroot by
 #              scripts/cross.sh, never installed)
@@ -39,16 +41,17 @@ declare -A SETS=(
 		device-tree-compiler dt-schema
 		qemu-system-x86 busybox-static cpio gzip xz-utils kmod
 		libiio-utils iiod gpiod"
+	[arm64vm]="qemu-system-arm gcc-aarch64-linux-gnu device-tree-compiler debian-archive-keyring"
 	[cross]="crossbuild-essential-arm64 qemu-user-static"
 )
 
 want=("$@")
 [ ${#want[@]} -gt 0 ] || want=(userspace)
-[ "${want[0]}" = all ] && want=(userspace dbus bench fuzz sanitize report kernel cross)
+[ "${want[0]}" = all ] && want=(userspace dbus bench fuzz sanitize report kernel arm64vm cross)
 
 PKGS=()
 for set in "${want[@]}"; do
-	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus bench fuzz sanitize report kernel cross all)" >&2; exit 2; }
+	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus bench fuzz sanitize report kernel arm64vm cross all)" >&2; exit 2; }
 	# shellcheck disable=SC2206 # the sets are word lists
 	PKGS+=(${SETS[$set]})
 done

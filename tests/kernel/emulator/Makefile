@@ -14,7 +14,7 @@ CHECKPATCH ?= $(firstword $(wildcard /var/tmp/*/scripts/checkpatch.pl \
 SRC := $(dir $(abspath $(lastword $(MAKEFILE_LIST))))
 # the kernel sources (not the generated *.mod.c, not the userspace test)
 KSRCS := $(addprefix $(SRC),main.c model.c spi_host.c drdy.c gpio.c control.c record.c emul_of.c \
-	   emul.h compat.h)
+	   power.c emul.h compat.h)
 CFLAGS_USER ?= -O2 -g -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror -std=c11
 
 .PHONY: all modules clean lint spidev-test

@@ -356,6 +356,7 @@ void adxc_control_init(struct adxc_emul *emul)
 	debugfs_create_file("stats", 0444, emul->debugfs, emul,
 			    &adxc_stats_fops);
 	adxc_record_debugfs(emul);
+	adxc_power_init(emul);
 }
 
 void adxc_control_exit(struct adxc_emul *emul)

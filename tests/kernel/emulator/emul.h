@@ -242,6 +242,10 @@ struct adxc_emul {
 	bool timer_running;
 	struct adxc_log latch_log;
 	struct adxc_log burst_log;
+
+	/* power.c: the part loses its registers in a system sleep cycle */
+	bool power_loss;
+	u64 power_losses;
 };
 
 /* model.c — all called with emul->lock held */
@@ -293,6 +297,8 @@ int adxc_of_init(struct adxc_emul *emul);
 void adxc_of_exit(struct adxc_emul *emul);
 
 /* control.c */
+void adxc_power_init(struct adxc_emul *emul);
+
 void adxc_control_init(struct adxc_emul *emul);
 void adxc_control_exit(struct adxc_emul *emul);
 

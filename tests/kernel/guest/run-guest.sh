@@ -36,7 +36,9 @@ if mod_loaded configfs && ! mountpoint -q /sys/kernel/config; then
 fi
 
 start=$(date +%s)
-for s in "$HERE"/suites/*.sh; do
+# TILT_EXTRA_SUITES: a directory of suites of one harness only (arm64's
+# device-tree checks), run after these.
+for s in "$HERE"/suites/*.sh ${TILT_EXTRA_SUITES:+"$TILT_EXTRA_SUITES"/*.sh}; do
 	name=$(basename "$s" .sh)
 	# shellcheck disable=SC2053 # a glob on purpose
 	[[ $name == ${TILT_GUEST_SUITES:-*} ]] || continue

@@ -35,9 +35,10 @@ mount -t tmpfs -o mode=1777 tmpfs /newroot/tmp
 mount -t tmpfs -o mode=0755 tmpfs /newroot/run
 [ -d /newroot/dev/shm ] && mount -t tmpfs tmpfs /newroot/dev/shm
 # A checkout under /tmp or /run (CI clones anywhere) is hidden by the tmpfs
-# above: run.sh shares it on its own and it goes back at the same path.
-case "$TILT_ROOT" in
-/tmp/* | /run/*)
+# above, and a root that is not the host's (arm64) has none: run.sh shares
+# it on its own and it goes back at the same path.
+case "${TILT_SHARE_CHECKOUT:-0}:$TILT_ROOT" in
+1:* | *:/tmp/* | *:/run/*)
 	mkdir -p "/newroot$TILT_ROOT"
 	mount -t 9p -o "$P9,ro" checkout "/newroot$TILT_ROOT" || fail "mount of the checkout"
 	;;
@@ -49,6 +50,7 @@ chroot /newroot /usr/bin/env -i \
 	HOME=/tmp TMPDIR=/tmp LANG=C.UTF-8 \
 	TILT_ROOT="$TILT_ROOT" TILT_KVER="$TILT_KVER" TILT_OUT="$TILT_OUT" \
 	TILT_TOOLS="$TILT_TOOLS" TILT_RESULTS="$TILT_RESULTS" \
+	TILT_EXTRA_SUITES="${TILT_EXTRA_SUITES:-}" \
 	TILT_GUEST_SUITES="$TILT_GUEST_SUITES" \
 	/bin/bash "$TILT_ROOT/tests/kernel/guest/run-guest.sh" "$TILT_MODDIR"
 echo "init: guest runner exited with $?"
