@@ -275,7 +275,8 @@ void manager::sensor_stopped()
 	calibration_.sensor_lost();
 	measures_.sensor_lost();
 	live_ = {};
-	policy_.reset();
+	// Published as changed, to "not available": a client that follows the
+	// signals must not keep the last reading.
 	mark(policy_.update(live_));
 	if (alarm_line_)
 		alarm_line_->set(false);
@@ -288,7 +289,6 @@ void manager::sensor_stopped()
 void manager::sensor_stalled()
 {
 	live_ = {};
-	policy_.reset();
 	mark(policy_.update(live_));
 	if (alarm_line_)
 		alarm_line_->set(false);
