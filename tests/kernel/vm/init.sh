@@ -51,7 +51,8 @@ chroot /newroot /usr/bin/env -i \
 	TILT_ROOT="$TILT_ROOT" TILT_KVER="$TILT_KVER" TILT_OUT="$TILT_OUT" \
 	TILT_TOOLS="$TILT_TOOLS" TILT_RESULTS="$TILT_RESULTS" \
 	TILT_EXTRA_SUITES="${TILT_EXTRA_SUITES:-}" \
-	TILT_GUEST_SUITES="$TILT_GUEST_SUITES" \
+	TILT_GUEST_SUITES="$TILT_GUEST_SUITES" TILT_BUILD="$TILT_BUILD" \
+	TILT_CONSOLE_RESULTS="${TILT_CONSOLE_RESULTS:-}" \
 	/bin/bash "$TILT_ROOT/tests/kernel/guest/run-guest.sh" "$TILT_MODDIR"
 echo "init: guest runner exited with $?"
 sync

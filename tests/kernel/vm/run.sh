@@ -128,6 +128,9 @@ prepare() { # prepare <tag>
 		echo "TILT_TOOLS='$OUT_BASE/tools'"
 		echo "TILT_RESULTS='$out/results'"
 		echo "TILT_GUEST_SUITES='${TILT_GUEST_SUITES:-*}'"
+		echo "TILT_BUILD='${TILT_BUILD:-$ROOT/build}'"
+		# merge_console below reads results from the serial console
+		echo "TILT_CONSOLE_RESULTS=1"
 	} >"$ir/tilt.env"
 	(cd "$ir" && find . -print0 | cpio --null -o -H newc --quiet | gzip -1) >"$out/initrd.gz"
 }
@@ -156,6 +159,27 @@ boot() { # boot <tag>
 		</dev/null >"$out/console.log" 2>&1
 	echo $? >"$out/qemu.rc"
 	echo $(($(date +%s) - t0)) >"$out/boot.seconds"
+}
+
+# A suite that cannot use the 9p shares any more (after a system suspend, see
+# suites/90-suspend.sh) reports on the serial console, each line prefixed
+# "TILT-CONSOLE: ", between "begin" and "end", with its kernel log between
+# "dmesg-begin" and "dmesg-end"; the guest never writes its summary then.
+# This adds those lines to the result file and the kernel log, and the summary.
+merge_console() { # merge_console <tag>
+	local kv=KVER_$1
+	local out=$OUT_BASE/${!kv}
+	local res=$out/results con
+	con=$(tr -d '\r' <"$out/console.log" 2>/dev/null | sed -n 's/^TILT-CONSOLE: //p')
+	[ -n "$con" ] || return 0
+	grep -qE '^[0-9]+ passed, [0-9]+ failed$' "$res/result.txt" 2>/dev/null &&
+		sed -i -E '/^[0-9]+ passed, [0-9]+ failed$/d' "$res/result.txt"
+	awk '/^dmesg-begin$/ { d = 1; next } /^dmesg-end$/ { d = 0; next }
+		!d && /^(ok |not ok |# )/' <<<"$con" >>"$res/result.txt"
+	awk '/^dmesg-begin$/ { d = 1; next } /^dmesg-end$/ { d = 0; next } d' <<<"$con" >>"$res/dmesg.txt"
+	grep -qx end <<<"$con" ||
+		echo "not ok - console: the suite reporting on the console did not finish" >>"$res/result.txt"
+	echo "$(grep -c '^ok ' "$res/result.txt") passed, $(grep -c '^not ok ' "$res/result.txt") failed" >>"$res/result.txt"
 }
 
 # Kernel log lines that mean the kernel itself went wrong.
@@ -231,6 +255,9 @@ mkdir -p "$OUT_BASE/tools"
 gcc -O2 -Wall -Wextra -Werror -o "$OUT_BASE/tools/capture-check" \
 	"$ROOT/tests/kernel/guest/capture-check.c" -lm ||
 	die "building tests/kernel/guest/capture-check.c failed"
+gcc -O2 -Wall -Wextra -Werror -o "$OUT_BASE/tools/notify-listen" \
+	"$ROOT/tests/kernel/guest/notify-listen.c" ||
+	die "building tests/kernel/guest/notify-listen.c failed"
 
 read -r LOAD0 _ </proc/loadavg
 
@@ -290,6 +317,7 @@ wait "$PROGRESS_PID" 2>/dev/null
 
 status=0
 for tag in $KERNELS; do
+	merge_console "$tag"
 	judge "$tag" || status=1
 done
 for s in "${SUMMARY[@]}"; do
