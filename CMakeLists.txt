@@ -30,6 +30,8 @@ pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd>=252)
 pkg_check_modules(LIBGPIODCXX REQUIRED IMPORTED_TARGET libgpiodcxx>=1.6)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
+# The package build (debian/rules) turns the tests off when DEB_BUILD_OPTIONS has nocheck.
+option(BUILD_TESTING "Build the tests" ON)
 enable_testing()
 
 add_subdirectory(libtilt)
@@ -40,4 +42,6 @@ include(tests/cross/test_commands.cmake)
 add_subdirectory(docs/man)
 add_subdirectory(completion)
 add_subdirectory(examples)
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,154 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# tiltd, tiltctl and libtilt-dev installed into a throwaway Debian 12 root.
+#
+#   tests/packaging/root.sh DEB_OUT      (as root: dpkg and chroot)
+#   tests/packaging/root.sh --base DEB_OUT   only make (or find) the cached root
+#
+# The root is a minimal bookworm (mmdebstrap --variant=minbase) with systemd,
+# dbus, udev, a compiler and the packages' dependencies, from this machine's
+# own apt sources (apt-sources.sh), made once per machine and kept as a tarball
+# in $TILT_PACKAGING_CACHE (/var/cache/tilt/packaging); each run unpacks it
+# afresh. In it: every file where Debian policy and systemd expect it, the
+# conffile, user tiltd and group tilt, the unit enabled, `systemd-analyze
+# verify` of the unit, a program built against libtilt-dev through pkg-config
+# and through find_package(tilt) that links and runs, and a purge after which
+# the root's file list is the one from before the install.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+cache=${TILT_PACKAGING_CACHE:-/var/cache/tilt/packaging}
+
+# What the root holds besides minbase: the tools the checks use, and the
+# packages' own dependencies (their Depends, first alternative), so a run needs
+# no network; a change of those Depends makes a new root.
+TOOLS="systemd dbus udev g++ make cmake pkg-config"
+OURS="tiltd tiltctl libtilt-dev"
+arch=$(dpkg --print-architecture)
+
+depends_of() { # the packages' Depends, names only, without ours
+	local p
+	for p in $OURS; do dpkg-deb -f "$(ls "$1/${p}_"*"_$arch.deb")" Depends; done |
+		tr ',' '\n' | sed 's/|.*//; s/(.*)//; s/:any//; s/[[:space:]]//g' | grep . |
+		grep -vxF -f <(tr ' ' '\n' <<<"$OURS") | sort -u | tr '\n' ' '
+}
+
+base_tarball() {
+	local sources key tarball log
+	BASE_PACKAGES="$TOOLS $(depends_of "$1")"
+	mapfile -t sources < <(bash "$here/apt-sources.sh" bookworm)
+	[ ${#sources[@]} -gt 0 ] || { echo "root: no bookworm entry in this machine's apt sources" >&2; return 1; }
+	key=$(printf '%s\n' "${sources[@]}" $BASE_PACKAGES minbase | sha256sum | cut -c1-16)
+	tarball=$cache/bookworm-minbase-$key.tar
+	if [ ! -s "$tarball" ]; then
+		mkdir -p "$cache"
+		echo "root: making $tarball (once per machine) from: ${sources[*]}" >&2
+		log=$cache/mmdebstrap.log
+		mmdebstrap --verbose --variant=minbase --include="$(echo $BASE_PACKAGES | tr ' ' ,)" \
+			bookworm "$cache/partial.tar" "${sources[@]}" >"$log" 2>&1 ||
+			{ tail -40 "$log" >&2; echo "root: mmdebstrap failed (all of it in $log)" >&2; return 1; }
+		mv "$cache/partial.tar" "$tarball"
+	fi
+	echo "$tarball"
+}
+
+if [ "${1:-}" = --base ]; then base_tarball "$2"; exit; fi
+out=$1
+tarball=$(base_tarball "$out")
+multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
+debs=()
+for p in $OURS; do debs+=("$(ls "$out/${p}_"*"_$arch.deb")"); done
+
+R=$(mktemp -d /var/tmp/tilt-root.XXXXXX)
+cleanup() {
+	mountpoint -q "$R/proc" && umount "$R/proc"
+	rm -rf --one-file-system "$R"
+}
+trap cleanup EXIT
+tar -C "$R" -xf "$tarball"
+mount -t proc proc "$R/proc"
+in_root() { chroot "$R" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LC_ALL=C.UTF-8 "$@"; }
+
+fail=0
+check() { # check NAME COMMAND...: one line per check, the output kept on failure
+	local name=$1; shift
+	local log
+	if log=$("$@" 2>&1); then echo "ok   $name"; else echo "FAIL $name"; echo "$log" | sed 's/^/     /'; fail=1; fi
+}
+# Every file, directory and link of the root but the kernel's and the logs.
+file_list() {
+	(cd "$R" && find . -xdev \( -path ./proc -o -path ./sys -o -path ./dev -o -path ./run \
+		-o -path ./tmp -o -path ./var/log -o -path ./var/cache \) -prune -o -printf '%y %m %u:%g %p %l\n') | sort
+}
+
+mkdir -p "$R/tmp/debs"
+cp "${debs[@]}" "$R/tmp/debs/"
+file_list > "$R/tmp/before.list"
+
+check "dpkg -i tiltd tiltctl libtilt-dev (their Depends met by Debian's packages)" \
+	in_root sh -c 'dpkg -i /tmp/debs/*.deb'
+
+# Where Debian 12's policy and systemd look for each file.
+expected=(
+	"f 755 /usr/sbin/tiltd"
+	"f 755 /usr/bin/tiltctl"
+	"f 644 /lib/systemd/system/tiltd.service"
+	"f 644 /usr/lib/sysusers.d/tiltd.conf"
+	"f 644 /usr/share/dbus-1/system.d/org.tiltd.Tilt1.conf"
+	"f 644 /usr/share/dbus-1/system-services/org.tiltd.Tilt1.service"
+	"f 644 /usr/share/dbus-1/interfaces/org.tiltd.Tilt1.xml"
+	"f 644 /lib/udev/rules.d/60-tiltd.rules"
+	"f 755 /lib/udev/tiltd-sysfs-access"
+	"f 755 /lib/udev/tiltd-gpiochip-label"
+	"f 644 /etc/tiltd/tiltd.conf"
+	"f 644 /usr/share/man/man8/tiltd.8.gz"
+	"f 644 /usr/share/man/man5/tiltd.conf.5.gz"
+	"f 644 /usr/share/man/man1/tiltctl.1.gz"
+	"f 644 /usr/share/bash-completion/completions/tiltctl"
+	"f 644 /usr/share/doc/tiltd/copyright"
+	"f 644 /usr/share/doc/tiltctl/copyright"
+	"f 644 /usr/share/doc/libtilt-dev/copyright"
+	"f 644 /usr/include/tilt/pipeline.hpp"
+	"f 644 /usr/lib/$multiarch/libtilt.a"
+	"f 644 /usr/lib/$multiarch/pkgconfig/tilt.pc"
+	"f 644 /usr/lib/$multiarch/cmake/tilt/tiltConfig.cmake"
+	"f 644 /usr/lib/$multiarch/cmake/tilt/tiltConfigVersion.cmake"
+	"f 644 /usr/lib/$multiarch/cmake/tilt/tiltTargets.cmake"
+)
+for e in "${expected[@]}"; do
+	read -r type mode path <<<"$e"
+	check "$path ($type, $mode, root:root)" \
+		test "$(stat -c '%F %a %U:%G' "$R$path" 2>/dev/null)" = "regular file $mode root:root"
+done
+check "nothing in /usr/local, /opt or /usr/lib/systemd/system" \
+	test -z "$(in_root dpkg -L tiltd tiltctl libtilt-dev | grep -E '^(/usr/local|/opt|/usr/lib/systemd/system)/')"
+check "/etc/tiltd/tiltd.conf is tiltd's conffile" \
+	bash -c "chroot '$R' dpkg-query -W -f='\${Conffiles}' tiltd | grep -q '^ /etc/tiltd/tiltd.conf [0-9a-f]\{32\}$'"
+check "system user tiltd (nologin, home /var/lib/tiltd)" \
+	bash -c "chroot '$R' getent passwd tiltd | grep -Eq '^tiltd:x:[0-9]+:[0-9]+:[^:]*:/var/lib/tiltd:/usr/sbin/nologin$' && [ \$(chroot '$R' id -u tiltd) -lt 1000 ]"
+check "system groups tiltd and tilt" bash -c "chroot '$R' getent group tiltd && chroot '$R' getent group tilt"
+check "tiltd.service enabled (multi-user.target.wants)" \
+	test "$(readlink "$R/etc/systemd/system/multi-user.target.wants/tiltd.service")" = /lib/systemd/system/tiltd.service
+check "systemctl --root says enabled" test "$(systemctl --root="$R" is-enabled tiltd.service 2>&1)" = enabled
+check "systemd-analyze verify tiltd.service" in_root systemd-analyze verify /lib/systemd/system/tiltd.service
+check "the programs the udev rules run are installed" \
+	bash -c "grep -v '^#' '$R/lib/udev/rules.d/60-tiltd.rules' | grep -oE '(PROGRAM|RUN\\+)=\"[^ \"]+' | cut -d'\"' -f2 | sort -u |
+		{ n=0; while read -r h; do n=\$((n + 1)); test -x '$R/lib/udev/'\$h || { echo \"missing /lib/udev/\$h\"; exit 1; }; done; [ \$n -gt 0 ]; }"
+check "tiltd --help runs (its libraries resolve)" in_root /usr/sbin/tiltd --help
+check "tiltctl --help runs" in_root /usr/bin/tiltctl --help
+
+# Someone else's program against the installed libtilt-dev.
+cp -r "$here/consumer" "$R/tmp/consumer"
+check "pkg-config: tilt_consumer builds, links and runs" in_root sh -c \
+	'cd /tmp/consumer && g++ -O2 -o pc tilt_consumer.cpp $(pkg-config --cflags --libs tilt) && ./pc'
+check "find_package(tilt): tilt_consumer builds, links and runs" in_root sh -c \
+	'cd /tmp/consumer && cmake -S . -B build >/dev/null && cmake --build build >/dev/null && ./build/tilt_consumer'
+rm -rf "$R/tmp/consumer"
+
+check "dpkg --purge tiltd tiltctl libtilt-dev" in_root dpkg --purge tiltd tiltctl libtilt-dev
+file_list > "$R/tmp/after.list"
+# The user and groups stay (Debian keeps system users): /etc/passwd and the
+# rest change content only, and their backups may appear.
+check "the purge leaves the root's file list as before the install" bash -c \
+	"diff '$R/tmp/before.list' '$R/tmp/after.list' | grep '^[<>]' | grep -Ev ' \\./etc/(passwd|group|shadow|gshadow)- ' | sed 's/^/  /' | { ! grep .; }"
+check "the user is kept, as Debian keeps system users" bash -c "chroot '$R' getent passwd tiltd >/dev/null"
+exit $fail
