@@ -16,6 +16,8 @@
 #   make demo         the main job, on the simulated sensor
 #   make bench        accuracy Monte Carlo and performance figures (printed, never asserted)
 #   make install      DESTDIR=... PREFIX=/usr
+#   make deb          the Debian packages in build-deb/ (ARCH=arm64: cross-built, build-deb-arm64/)
+#   make test-deb     the packages installed: DKMS on this machine, the rest in an mmdebstrap root
 #
 # Each target installs only the package sets it uses (scripts/deps.sh): make,
 # make demo and make test-unit need only the userspace set.
@@ -30,9 +32,11 @@ FUZZ_SECONDS ?= 60
 # Fuzzing time per harness for a bounded run (7 harnesses: 140 s, plus the clang build).
 TEST_FUZZ_SECONDS ?= 20
 ASAN_BUILD   ?= build-asan
+ARCH ?= $(shell dpkg --print-architecture 2>/dev/null)
+DEB_OUT ?= build-deb$(if $(filter-out $(shell dpkg --print-architecture 2>/dev/null),$(ARCH)),-$(ARCH))
 
 .PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 \
-        lint-driver demo bench install clean fuzz test-sanitize test-reliability test-report
+        lint-driver demo bench install clean fuzz test-sanitize test-reliability test-report deb test-deb
 
 # The driver is built too when this machine already has kernel headers;
 # `make driver` installs them (the kernel package set) and builds it.
@@ -117,6 +121,16 @@ demo: userspace
 bench: userspace
 	@bash scripts/deps.sh bench
 	@bash scripts/bench.sh $(BUILD)
+
+deb:
+	@bash scripts/deps.sh userspace deb
+	JOBS=$(JOBS) bash scripts/deb.sh $(ARCH) $(DEB_OUT)
+
+# The packages of the last make deb (built first when there are none).
+test-deb:
+	@ls $(DEB_OUT)/*.changes >/dev/null 2>&1 || $(MAKE) --no-print-directory deb
+	@bash scripts/deps.sh deb
+	bash tests/packaging/run.sh $(DEB_OUT)
 
 install: userspace
 	DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # Install the Debian 12 packages a make target needs, and only those.
 #
-#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, bench, fuzz, sanitize, report, kernel, arm64vm, cross, all
+#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, bench, fuzz, sanitize, report, kernel, arm64vm, cross, deb, all
 #
 #   userspace  build libtilt, tiltd, tiltctl; run the unit tests and make demo
 #   dbus       the D-Bus integration tests (make test-dbus)
@@ -19,6 +19,8 @@
 #   cross      make cross, make test-cross: the arm64 cross compilers and
 #              qemu-user (the arm64 libraries are unpacked into a sysroot by
 #              scripts/cross.sh, never installed)
+#   deb        make deb, make test-deb: the package tools, DKMS and the 6.1
+#              headers it builds for, mmdebstrap for the throwaway root
 #
 # Idempotent: only packages that are missing are installed, and they are named.
 # Installing needs root (or sudo); without it the missing packages are listed
@@ -43,15 +45,16 @@ declare -A SETS=(
 		libiio-utils iiod gpiod"
 	[arm64vm]="qemu-system-arm gcc-aarch64-linux-gnu device-tree-compiler debian-archive-keyring"
 	[cross]="crossbuild-essential-arm64 qemu-user-static"
+	[deb]="dpkg-dev debhelper dh-dkms dkms lintian mmdebstrap linux-headers-amd64"
 )
 
 want=("$@")
 [ ${#want[@]} -gt 0 ] || want=(userspace)
-[ "${want[0]}" = all ] && want=(userspace dbus bench fuzz sanitize report kernel arm64vm cross)
+[ "${want[0]}" = all ] && want=(userspace dbus bench fuzz sanitize report kernel arm64vm cross deb)
 
 PKGS=()
 for set in "${want[@]}"; do
-	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus bench fuzz sanitize report kernel arm64vm cross all)" >&2; exit 2; }
+	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus bench fuzz sanitize report kernel arm64vm cross deb all)" >&2; exit 2; }
 	# shellcheck disable=SC2206 # the sets are word lists
 	PKGS+=(${SETS[$set]})
 done
