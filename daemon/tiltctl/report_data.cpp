@@ -79,7 +79,7 @@ json method_json(const tilt::calibration &cal)
 	    "Temperature compensation of the offset from " +
 		    std::to_string(cal.temperature_points.size()) + " points (" + points_text(cal) +
 		    "): offset(T) = a·dT² + b·dT + c, dT = T − " +
-		    format_number(cal.reference_temperature.value()) + " °C.");
+		    format_number(std::round(cal.reference_temperature.value() * 100.0) / 100.0) + " °C.");
 	add(tilt::step_temp_gain, "temp-gain",
 	    "The gain over temperature the same way, from the flip pairs at each point.");
 	add(tilt::step_linearity, "linearity",

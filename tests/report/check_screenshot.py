@@ -14,14 +14,29 @@ from PIL import Image
 
 # The datasets' colours, as the report's script draws them (report_page.cpp).
 COLOUR = {'x': (0x1f, 0x77, 0xb4), 'y': (0xd6, 0x27, 0x28), 'z': (0x2c, 0xa0, 0x2c),
-          'pitch': (0x94, 0x67, 0xbd), 'roll': (0xff, 0x7f, 0x0e)}
+          'pitch': (0x94, 0x67, 0xbd), 'roll': (0xff, 0x7f, 0x0e),
+          # The measured points' outline (black): nothing else inside these data
+          # areas is that dark, so a plot whose points were not drawn fails even
+          # where the fitted curve has their colour.
+          'points': (0, 0, 0)}
 # Each plot of a report of a 3-axis part with calibration captures and replays.
-PLOTS = {'plot-offset-x': ['x'], 'plot-offset-y': ['y'], 'plot-offset-z': ['z'],
-         'plot-gain': ['x', 'y', 'z'], 'plot-linearity': ['x', 'y', 'z'],
+PLOTS = {'plot-offset-x': ['x', 'points'], 'plot-offset-y': ['y', 'points'],
+         'plot-offset-z': ['z', 'points'], 'plot-gain': ['x', 'y', 'z', 'points'],
+         'plot-linearity': ['x', 'y', 'z', 'points'],
          'plot-budget': ['x', 'y', 'z'], 'plot-errors': ['pitch', 'roll']}
 MIN_INKED = 0.01      # share of the data area that is not background
-MIN_COLOUR_PIXELS = 150
+MIN_COLOUR_PIXELS = {'points': 25}  # a 1 px outline; the default below for strokes and bars
+MIN_STROKE_PIXELS = 150
 TOLERANCE = 24        # per channel: anti-aliased edges fall outside, the strokes' cores inside
+DARK = 100            # every channel at most this: the points' outline
+
+
+
+def matches(pixel, dataset):
+    if dataset == 'points':  # a thin dark outline, anti-aliased over its fill
+        return max(pixel) <= DARK
+    return all(abs(a - b) <= TOLERANCE for a, b in zip(pixel, COLOUR[dataset]))
+
 
 shot_path, dom_path = sys.argv[1], sys.argv[2]
 dom = open(dom_path, encoding='utf-8').read()
@@ -44,9 +59,8 @@ for plot, datasets in PLOTS.items():
         continue
     pixels = list(img.crop((left, top, left + width, top + height)).getdata())
     inked = sum(1 for p in pixels if min(p) < 235) / len(pixels)
-    counts = {d: sum(1 for p in pixels if all(abs(a - b) <= TOLERANCE for a, b in zip(p, COLOUR[d])))
-              for d in datasets}
-    bad = inked < MIN_INKED or any(n < MIN_COLOUR_PIXELS for n in counts.values())
+    counts = {d: sum(1 for p in pixels if matches(p, d)) for d in datasets}
+    bad = inked < MIN_INKED or any(n < MIN_COLOUR_PIXELS.get(d, MIN_STROKE_PIXELS) for d, n in counts.items())
     failures += bad
     print(f'{"FAIL" if bad else "ok"}: {plot}: {width}x{height} at {left},{top}: '
           f'{100 * inked:.1f} % inked; ' + ', '.join(f'{d} {n} px' for d, n in counts.items()))
