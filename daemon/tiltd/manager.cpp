@@ -234,6 +234,7 @@ void manager::attach_sensor()
 	build_pipeline();
 	policy_.reset();
 	live_ = {};
+	dropped_.restart(link_.sample_rate());
 
 	sd_event_source *src = nullptr;
 	switch (link_.wakeup()) {
@@ -288,6 +289,7 @@ void manager::sensor_stopped()
 
 void manager::sensor_stalled()
 {
+	dropped_.stalled(); // the samples the sensor never made are not dropped ones
 	live_ = {};
 	mark(policy_.update(live_));
 	if (alarm_line_)
@@ -351,6 +353,7 @@ void manager::on_samples_ready()
 
 void manager::on_sample(const tilt::sample &s)
 {
+	dropped_.push(s.time);
 	pipeline_->push(s);
 	tracking_.on_sample(s, *pipeline_);
 	calibration_.push(s, now());
@@ -407,6 +410,7 @@ void manager::publish_reading()
 		live_[property::stationary] = r.stationary;
 		live_[property::timestamp] = link_.to_realtime_us(r.time);
 	}
+	live_[property::samples_dropped] = dropped_.count();
 	if (alarm_line_) {
 		const bool was = alarm_.active();
 		alarm_line_->set(alarm_.update(std::get<double>(live_[property::pitch]),

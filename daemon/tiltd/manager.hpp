@@ -16,6 +16,7 @@
 #include "bus.hpp"
 #include "calibration_service.hpp"
 #include "config.hpp"
+#include "dropped_samples.hpp"
 #include "dummy_steering.hpp"
 #include "gpio.hpp"
 #include "measure.hpp"
@@ -108,6 +109,7 @@ private:
 	offset_tracking_service tracking_;
 	std::optional<dummy_steering> steering_; // the dummy's steps= and temps=
 	std::optional<tilt::pipeline> pipeline_;
+	dropped_samples dropped_; // SamplesDropped, from the samples' timestamps
 
 	publish_policy policy_;
 	property_values live_;      // the reading now (its reading properties)
