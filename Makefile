@@ -15,6 +15,9 @@
 #   make test-report  tiltctl report rendered in headless Chromium, its plots checked; not in make test yet
 #   make demo         the main job, on the simulated sensor
 #   make bench        accuracy Monte Carlo and performance figures (printed, never asserted)
+#   make cross        ARCH=arm64 (the default, the only one): userspace in build-arm64/,
+#                     the driver and the emulator for arm64 6.1 and 6.12, W=1
+#   make test-cross   the arm64 unit tests under qemu-user; not in make test yet
 #   make install      DESTDIR=... PREFIX=/usr
 #   make deb          the Debian packages in build-deb/ (ARCH=arm64: cross-built, build-deb-arm64/)
 #   make test-deb     the packages installed: DKMS on this machine, the rest in an mmdebstrap root
@@ -131,6 +134,36 @@ test-deb:
 	@ls $(DEB_OUT)/*.changes >/dev/null 2>&1 || $(MAKE) --no-print-directory deb
 	@bash scripts/deps.sh deb
 	bash tests/packaging/run.sh $(DEB_OUT)
+
+# arm64 (cmake/toolchain-arm64.cmake, scripts/cross.sh): the userspace against an
+# unpacked arm64 sysroot in $(CROSS_BUILD), the modules in $(CROSS_BUILD)/modules/KVER/.
+# armhf is not built.
+CROSS_BUILD ?= build-arm64
+CROSS_ARCH := $(if $(filter command line,$(origin ARCH)),$(ARCH),arm64)
+
+.PHONY: cross cross-userspace test-cross
+
+cross-userspace:
+	@[ "$(CROSS_ARCH)" = arm64 ] || { echo "make cross: ARCH=$(CROSS_ARCH): only arm64 is cross-built"; exit 2; }
+	@bash scripts/deps.sh userspace cross
+	@sysroot=$$(bash scripts/cross.sh sysroot) || exit 1; \
+	[ -f $(CROSS_BUILD)/CMakeCache.txt ] || \
+		cmake -S . -B $(CROSS_BUILD) -DCMAKE_TOOLCHAIN_FILE=cmake/toolchain-arm64.cmake \
+			-DTILT_SYSROOT=$$sysroot $(CMAKE_FLAGS)
+	cmake --build $(CROSS_BUILD) -j $(JOBS)
+
+cross:
+	@start=$$(date +%s); \
+	$(MAKE) --no-print-directory cross-userspace && \
+	bash scripts/deps.sh kernel && \
+	bash scripts/cross.sh modules 6.1 && bash scripts/cross.sh modules 6.12; rc=$$?; \
+	echo "make cross: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
+
+# Every test binary runs through qemu-aarch64-static (CMAKE_CROSSCOMPILING_EMULATOR).
+test-cross: cross-userspace
+	@start=$$(date +%s); \
+	(cd $(CROSS_BUILD) && ctest --output-on-failure -j $(JOBS)); rc=$$?; \
+	echo "make test-cross: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
 
 install: userspace
 	DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
