@@ -7,6 +7,7 @@
 #   make lint-driver  checkpatch --strict, W=1, sparse on 6.1 and 6.12; dt-schema checks
 #   make test-unit    GoogleTest suites and the CLI cases through CTest
 #   make test-dbus    tiltd on a private bus, real clients, the system integration files
+#   make test-mqtt    tilt-mqtt through a real mosquitto (plain, TLS), tiltd on a private bus
 #   make test-kernel  the driver's tests inside real kernels under QEMU
 #   make test-kernel-arm64 the driver on arm64 (6.1) under QEMU, probed from a device tree
 #   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); not in make test yet
@@ -39,7 +40,7 @@ ARCH ?= $(shell dpkg --print-architecture 2>/dev/null)
 DEB_OUT ?= build-deb$(if $(filter-out $(shell dpkg --print-architecture 2>/dev/null),$(ARCH)),-$(ARCH))
 
 .PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 \
-        lint-driver demo bench install clean fuzz test-sanitize test-reliability test-report deb test-deb
+        lint-driver demo bench install clean fuzz test-sanitize test-mqtt test-reliability test-report deb test-deb
 
 # The driver is built too when this machine already has kernel headers;
 # `make driver` installs them (the kernel package set) and builds it.
@@ -80,6 +81,16 @@ test-dbus: userspace
 	@bash scripts/deps.sh dbus
 	bash tests/dbus/run.sh $(BUILD)
 	bash tests/dbus/examples.sh $(BUILD)
+
+# tilt-mqtt is built only where libmosquitto is (TILT_MQTT=AUTO): here it must be.
+test-mqtt: userspace
+	@bash scripts/deps.sh dbus mqtt
+	@start=$$(date +%s); \
+	cmake -S . -B $(BUILD) -DTILT_MQTT=ON >/dev/null && \
+	cmake --build $(BUILD) -j $(JOBS) --target tilt-mqtt test_mqtt tiltd tiltctl man && \
+	(cd $(BUILD) && ctest --output-on-failure -R '^(Mqtt|man_pages)') && \
+	bash tests/mqtt/run.sh $(BUILD); rc=$$?; \
+	echo "make test-mqtt: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
 
 fuzz:
 	@bash scripts/deps.sh userspace fuzz
