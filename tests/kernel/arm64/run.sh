@@ -54,16 +54,12 @@ if ! flock -n 8; then
 	flock 8
 fi
 
-# The 6.1 ABI of the machine's own amd64 headers: its -common headers and
-# linux-kbuild-6.1 (host tools) serve the arm64 headers of the same version.
+# The 6.1 ABI of the machine's own amd64 headers, which scripts/cross.sh
+# builds the arm64 modules for.
 eval "$(bash "$ROOT/scripts/kernels.sh" versions)" || die "scripts/kernels.sh failed"
 KVER=${KVER_61%-amd64}-arm64
 PKGVER=$(dpkg-query -W -f='${Version}' "linux-headers-$KVER_61") ||
 	die "linux-headers-$KVER_61 not installed"
-COMMON=/usr/src/linux-headers-${KVER_61%-amd64}-common
-KBUILD=$(readlink -f "/lib/modules/$KVER_61/build/scripts") && KBUILD=${KBUILD%/scripts}
-[ -d "$COMMON" ] || die "$COMMON missing"
-[ -d "$KBUILD/scripts" ] || die "$KBUILD missing (linux-kbuild of $KVER_61)"
 
 # ---- arm64 packages: a private apt configuration over the machine's sources ----
 
@@ -92,15 +88,14 @@ if [ ! -f "$stamp" ] || [ $(($(date +%s) - $(stat -c %Y "$stamp"))) -ge 86400 ];
 fi
 
 # The kernel image, unpacked with its module tree into the guest's root
-# (/opt/kernel) and the headers next to it, once per version.
+# (/opt/kernel), once per version.
 ROOTFS=$CACHE/root-$PKGVER
-KDIR=$CACHE/headers-$KVER
-if [ ! -f "$ROOTFS/.done" ] || [ "$(cat "$ROOTFS/.done")" != "$ROOT_PKGS" ] || [ ! -f "$KDIR/.done" ]; then
-	say "preparing the arm64 root and headers for $KVER ($PKGVER)"
-	rm -rf "$ROOTFS" "$KDIR" "$CACHE/debs"
+if [ ! -f "$ROOTFS/.done" ] || [ "$(cat "$ROOTFS/.done")" != "$ROOT_PKGS" ]; then
+	say "preparing the arm64 root for $KVER ($PKGVER)"
+	rm -rf "$ROOTFS" "$CACHE/debs"
 	mkdir -p "$CACHE/debs" "$ROOTFS/opt/kernel"
 	(cd "$CACHE/debs" && apt-get -qq "${APT[@]}" download \
-		"linux-image-$KVER=$PKGVER" "linux-headers-$KVER=$PKGVER" busybox-static >&2) ||
+		"linux-image-$KVER=$PKGVER" busybox-static >&2) ||
 		die "download of the arm64 kernel $PKGVER failed"
 	apt-get -y -qq "${APT[@]}" --no-install-recommends install -d $ROOT_PKGS >&2 ||
 		die "download of the arm64 root packages failed"
@@ -117,15 +112,6 @@ if [ ! -f "$ROOTFS/.done" ] || [ "$(cat "$ROOTFS/.done")" != "$ROOT_PKGS" ] || [
 	[ -e "$ROOTFS/bin/sh" ] || ln -s dash "$ROOTFS/bin/sh"
 	[ -e "$ROOTFS/usr/bin/awk" ] || ln -s mawk "$ROOTFS/usr/bin/awk"
 	mkdir -p "$ROOTFS"/{proc,sys,dev,tmp,run,root}
-	# The headers: their scripts are the machine's own kbuild (host tools).
-	hdr=$(mktemp -d "$CACHE/hdr.XXXXXX")
-	dpkg-deb -x "$CACHE/debs/linux-headers-${KVER}_${PKGVER//:/%3a}_arm64.deb" "$hdr"
-	mv "$hdr/usr/src/linux-headers-$KVER" "$KDIR"
-	rm -rf "$hdr"
-	ln -sfn "$KBUILD/scripts" "$KDIR/scripts"
-	ln -sfn "$KBUILD/tools" "$KDIR/tools"
-	grep -q "$COMMON" "$KDIR/Makefile" || die "$KDIR/Makefile does not use $COMMON"
-	touch "$KDIR/.done"
 	echo "$ROOT_PKGS" >"$ROOTFS/.done"
 fi
 BUSYBOX_DEB=$(find "$CACHE/debs" -maxdepth 1 -name 'busybox-static_*_arm64.deb' | head -n1)
@@ -141,20 +127,16 @@ mkdir -p "$ROOTFS$ROOT"
 
 OUT=$OUT_BASE/$KVER
 mkdir -p "$OUT"
-build_module() { # build_module <src> <dst> <log>
-	local src=$1 dst=$2 log=$3
-	rm -rf "$dst"
-	mkdir -p "$dst"
-	cp -a "$src/." "$dst/"
-	find "$dst" \( -name '*.o' -o -name '*.ko' -o -name '*.mod' -o -name '*.mod.c' \
-		-o -name '.*.cmd' -o -name Module.symvers -o -name modules.order \) -delete
-	make -C "$dst" KDIR="$KDIR" ARCH=arm64 CROSS_COMPILE="$CROSS" >"$log" 2>&1
-}
-say "building the driver and the emulator for $KVER"
-build_module "$ROOT/driver" "$OUT/driver" "$OUT/driver-build.log" ||
-	{ tail -n 30 "$OUT/driver-build.log"; die "driver build failed"; }
-build_module "$ROOT/tests/kernel/emulator" "$OUT/emulator" "$OUT/emulator-build.log" ||
-	{ tail -n 30 "$OUT/emulator-build.log"; die "emulator build failed"; }
+# scripts/cross.sh: the arm64 headers of the same ABI, W=1 clean builds, in
+# MODS/driver and MODS/emulator (the layout the guest library expects of
+# TILT_OUT), under the checkout so that the guest sees them.
+say "building the driver and the emulator for $KVER (scripts/cross.sh)"
+MODS=$(TILT_CROSS_OUT="$OUT_BASE/modules" bash "$ROOT/scripts/cross.sh" modules 6.1) ||
+	die "scripts/cross.sh modules 6.1 failed"
+for ko in "$MODS/driver/adxc1500.ko" "$MODS/emulator/adxc150x_emul.ko"; do
+	vm=$(modinfo -F vermagic "$ko" 2>/dev/null)
+	[ "${vm%% *}" = "$KVER" ] || die "$ko is built for '${vm%% *}', the guest runs $KVER"
+done
 mkdir -p "$OUT/tools"
 "${CROSS}gcc" -O2 -Wall -Wextra -Werror -o "$OUT/tools/capture-check" \
 	"$ROOT/tests/kernel/guest/capture-check.c" -lm ||
@@ -223,7 +205,7 @@ prepare() { # prepare <variant>
 		echo "TILT_ROOT='$ROOT'"
 		echo "TILT_KVER='$KVER'"
 		echo "TILT_MODDIR='$MODDIR'"
-		echo "TILT_OUT='$OUT'"
+		echo "TILT_OUT='$MODS'"
 		echo "TILT_TOOLS='$OUT/tools'"
 		echo "TILT_RESULTS='$res'"
 		echo "TILT_GUEST_SUITES='$suites'"
