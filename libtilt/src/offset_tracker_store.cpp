@@ -6,11 +6,10 @@
 #include <cstdio>
 #include <vector>
 
-#include <zlib.h>
-
 #include <nlohmann/json.hpp>
 
 #include "tilt/atomic_file.hpp"
+#include "tilt/crc32.hpp"
 #include "tilt/error.hpp"
 #include "tilt/message_text.hpp"
 #include "tilt/read_file.hpp"
@@ -28,14 +27,6 @@ using ordered_json = nlohmann::ordered_json;
 constexpr double t_lo = -60.0, t_hi = 150.0; // °C
 constexpr double accel_max = 2.0;             // g: the part's range
 
-std::string crc_hex(const std::string &canonical)
-{
-	const auto crc = crc32(0L, reinterpret_cast<const Bytef *>(canonical.data()),
-			       static_cast<uInt>(canonical.size()));
-	char buf[16];
-	std::snprintf(buf, sizeof(buf), "%08lx", static_cast<unsigned long>(crc));
-	return buf;
-}
 
 std::string quoted(const std::string &s)
 {
@@ -100,7 +91,7 @@ stationary_period period_of(const json &row, std::size_t k)
 
 std::string calibration_fingerprint(const calibration &cal)
 {
-	return crc_hex(to_json_text(cal));
+	return crc32_hex(to_json_text(cal));
 }
 
 tracker_binding binding_for(const std::string &model, const std::string &serial,
@@ -128,7 +119,7 @@ std::string tracker_to_json_text(const offset_tracker &t, const tracker_binding 
 							    p.samples}));
 	doc["periods"] = rows;
 	try {
-		doc["crc32"] = crc_hex(json::parse(doc.dump()).dump());
+		doc["crc32"] = crc32_hex(json::parse(doc.dump()).dump());
 		return doc.dump(1, '\t') + "\n";
 	} catch (const json::exception &e) {
 		throw store_error(std::string("refusing to store the offset tracker state: ") + e.what());
@@ -167,7 +158,7 @@ tracker_load_result tracker_from_json_text(std::string_view text, const tracker_
 		const std::string stored = string_field(doc, "crc32");
 		json body = doc;
 		body.erase("crc32");
-		const std::string computed = crc_hex(body.dump());
+		const std::string computed = crc32_hex(body.dump());
 		if (stored != computed)
 			throw store_error("checksum mismatch: stored crc32 " + quoted_text(stored) + ", computed " +
 					  computed + " (the file was modified or damaged)");

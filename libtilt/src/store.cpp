@@ -9,11 +9,10 @@
 #include <cstring>
 #include <string>
 
-#include <zlib.h>
-
 #include <nlohmann/json.hpp>
 
 #include "tilt/atomic_file.hpp"
+#include "tilt/crc32.hpp"
 #include "tilt/error.hpp"
 #include "tilt/message_text.hpp"
 #include "tilt/read_file.hpp"
@@ -230,14 +229,6 @@ void validate(const calibration &cal)
 				   fmt(residual_max) + ")");
 }
 
-std::string crc_hex(const std::string &canonical)
-{
-	const auto crc = crc32(0L, reinterpret_cast<const Bytef *>(canonical.data()),
-			       static_cast<uInt>(canonical.size()));
-	char buf[16];
-	std::snprintf(buf, sizeof(buf), "%08lx", static_cast<unsigned long>(crc));
-	return buf;
-}
 
 ordered_json quadratic_to_json(const quadratic &q)
 {
@@ -396,7 +387,7 @@ calibration parse_checked(std::string_view text, const std::optional<part_identi
 	const std::string stored = reader::string(doc, "crc32", "");
 	json body = doc;
 	body.erase("crc32");
-	const std::string computed = crc_hex(body.dump());
+	const std::string computed = crc32_hex(body.dump());
 	if (stored != computed)
 		throw store_error("checksum mismatch: stored crc32 " + tilt::quoted_text(stored) + ", computed " +
 				  computed + " (the file was modified or damaged)");
@@ -509,7 +500,7 @@ std::string to_json_text(const calibration &cal)
 	try {
 		// The checksum covers the sorted-key form the reader rebuilds, so it does
 		// not depend on the order of keys on disk.
-		doc["crc32"] = crc_hex(json::parse(doc.dump()).dump());
+		doc["crc32"] = crc32_hex(json::parse(doc.dump()).dump());
 		return doc.dump(1, '\t') + "\n";
 	} catch (const json::exception &e) {
 		throw store_error(std::string("refusing to store the calibration: ") + e.what());

@@ -11,7 +11,7 @@ endif()
 foreach(src ${FUZZ_HARNESSES})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "_fuzz$" "" name ${name})
-  set(libs tilt ZLIB::ZLIB)
+  set(libs tilt)
   # The harnesses of tiltd's own parsers link the daemon's code.
   if(name MATCHES "^(config|dbus_arguments)$")
     if(NOT TARGET tiltd_core)

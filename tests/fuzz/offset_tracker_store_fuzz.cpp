@@ -4,38 +4,15 @@
 // untouched; a restored state is written again and reads back to the same text.
 // As in store_fuzz.cpp, with the first byte odd the harness sets "crc32" right so
 // the checks behind the checksum are reached too.
-#include <zlib.h>
-
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "fuzz_check.hpp"
+#include "json_crc.hpp"
 #include "tilt/error.hpp"
 #include "tilt/offset_tracker.hpp"
 #include "tilt/offset_tracker_store.hpp"
-
-namespace {
-
-std::string with_right_crc(const std::string &text)
-{
-	auto j = nlohmann::json::parse(text, nullptr, false);
-	if (j.is_discarded() || !j.is_object())
-		return text;
-	j.erase("crc32");
-	const std::string canonical = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-	const auto crc = crc32(0L, reinterpret_cast<const Bytef *>(canonical.data()),
-			       static_cast<uInt>(canonical.size()));
-	char hex[9];
-	std::snprintf(hex, sizeof(hex), "%08lx", static_cast<unsigned long>(crc));
-	j["crc32"] = hex;
-	return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
-} // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)
 {

@@ -6,38 +6,15 @@
 // Most random text fails the checksum first. With the first byte odd, the
 // harness sets "crc32" right (zlib over the sorted dump without it, as the format
 // says) so the fuzzer also reaches the checks behind the checksum.
-#include <zlib.h>
-
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
 #include <string>
 #include <string_view>
 
-#include <nlohmann/json.hpp>
-
 #include "fuzz_check.hpp"
+#include "json_crc.hpp"
 #include "tilt/error.hpp"
 #include "tilt/store.hpp"
-
-namespace {
-
-std::string with_right_crc(const std::string &text)
-{
-	auto j = nlohmann::json::parse(text, nullptr, false);
-	if (j.is_discarded() || !j.is_object())
-		return text;
-	j.erase("crc32");
-	const std::string canonical = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-	const auto crc = crc32(0L, reinterpret_cast<const Bytef *>(canonical.data()),
-			       static_cast<uInt>(canonical.size()));
-	char hex[9];
-	std::snprintf(hex, sizeof(hex), "%08lx", static_cast<unsigned long>(crc));
-	j["crc32"] = hex;
-	return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
-} // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)
 {
