@@ -163,6 +163,9 @@ void run_replay(const replay_options &o, context &ctx)
 
 	tilt::replay_backend src(o.capture);
 	tilt::calibration cal;
+	// What the Accuracy may assume: the calibration proven this part's (the one
+	// rule of tilt/part_identity.hpp says match), or no calibration at all.
+	bool part_identified = true;
 	if (!o.calibration.empty()) {
 		// The capture says which part it is (or nothing: an unidentified part); a
 		// calibration of another part is refused (tilt/part_identity.hpp).
@@ -172,6 +175,7 @@ void run_replay(const replay_options &o, context &ctx)
 		if (who.verdict == tilt::identity_verdict::unverifiable)
 			std::fprintf(stderr, "tiltctl: warning: %s: %s\n", o.calibration.c_str(),
 				     who.reason.c_str());
+		part_identified = !cal.calibrated() || who.verdict == tilt::identity_verdict::match;
 		if (cal.accel_axes != src.info().accel_axes)
 			throw tilt::store_error(o.calibration + ": calibration of a " +
 						std::to_string(cal.accel_axes) + "-axis part, capture of a " +
@@ -186,10 +190,8 @@ void run_replay(const replay_options &o, context &ctx)
 					  tilt::steps_to_string(cal.steps) +
 					  "): replay a capture with temperatures");
 	}
-	// What the Accuracy may assume: temperatures measured, and the calibration
-	// proven this part's only when both carry the same serial.
 	cfg.temperature_measured = src.info().has_temperature;
-	cfg.part_identified = !cal.calibrated() || (!cal.serial.empty() && cal.serial == src.info().serial);
+	cfg.part_identified = part_identified;
 	tilt::pipeline p(cfg, cal);
 	std::unique_ptr<replay_tracking> tracking;
 	if (!o.track_state.empty()) {
