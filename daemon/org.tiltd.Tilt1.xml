@@ -84,8 +84,8 @@
          consecutive samples' timestamps beyond 1.5 sample periods counts the
          periods it skipped (a kernel buffer that overflowed because tiltd did
          not read in time, a lost burst). 0 while nothing is lost; a source
-         without timestamps or without a rate counts nothing. Announced with
-         the readings, so never more often than the publish rate. -->
+         without timestamps or without a rate counts nothing. Announced only
+         together with a reading that is announced, never alone. -->
     <property name="SamplesDropped" type="t" access="read">
       <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>
     </property>

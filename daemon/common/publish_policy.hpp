@@ -2,7 +2,7 @@
 // Which org.tiltd.Tilt1 properties to announce, by each property's publish_rule
 // in tilt1::properties: a reading is republished only when it moved by more than
 // its deadband since it was last published, a reading's state when it changes,
-// Timestamp with any other of them. Pure, so the policy is tested without a bus.
+// Timestamp and SamplesDropped only with any other of them. Pure, so the policy is tested without a bus.
 #pragma once
 
 #include <cstdint>

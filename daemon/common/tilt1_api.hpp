@@ -75,8 +75,10 @@ enum class publish_rule {
 	angle,       // a reading: republished when it moved beyond the angle deadband
 	temperature, // a reading, with the temperature deadband
 	yaw_rate,    // a reading, with the yaw-rate deadband
-	on_change,   // a reading's state (Stationary, Averaging, SamplesDropped): on every change
-	with_reading, // Timestamp: with any other reading property, never alone
+	on_change,   // a reading's state (Stationary, Averaging): on every change
+	// Timestamp, SamplesDropped: with any other reading property, never alone
+	// (a counter that moves while the part is parked wakes no subscriber)
+	with_reading,
 	state,       // not from the reading: announced when it changes, read live
 };
 
@@ -101,7 +103,7 @@ inline constexpr std::array<property_info, property_count> properties{{
 	{property::sensor_state, "SensorState", main_interface, "s", publish_rule::state},
 	{property::timestamp, "Timestamp", main_interface, "t", publish_rule::with_reading},
 	{property::sensor, "Sensor", main_interface, "s", publish_rule::state},
-	{property::samples_dropped, "SamplesDropped", main_interface, "t", publish_rule::on_change},
+	{property::samples_dropped, "SamplesDropped", main_interface, "t", publish_rule::with_reading},
 	{property::captures, "Captures", calibration_interface, "a(sudd)", publish_rule::state},
 	{property::capturing, "Capturing", calibration_interface, "b", publish_rule::state},
 	{property::pending, "Pending", calibration_interface, "b", publish_rule::state},

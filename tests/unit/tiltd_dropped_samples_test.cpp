@@ -126,18 +126,22 @@ TEST(TiltdDroppedSamples, TheSimulatedPartDropsNothingAtItsRate)
 	EXPECT_EQ(d.count(), 0u);
 }
 
-TEST(TiltdDroppedSamples, ACountThatMovesIsAnnouncedWithTheReading)
+TEST(TiltdDroppedSamples, ACountIsCarriedByAReadingThatMovesNeverAlone)
 {
-	// SamplesDropped rides on the publish policy (rule on_change): announced at
-	// the publish rate when it moved, with Timestamp, and not when it did not.
-	publish_policy p;
+	// SamplesDropped rides on the publish policy like Timestamp (rule
+	// with_reading): a count that moves while the reading stands still wakes
+	// nobody; the next reading announced carries it.
+	publish_policy p({0.01, 0.05, 0.05});
 	property_values v;
 	v[property::pitch] = 1.0;
 	v[property::timestamp] = std::uint64_t{1000};
 	(void)p.update(v);
 	v[property::timestamp] = std::uint64_t{2000};
-	EXPECT_EQ(p.update(v), 0u);
 	v[property::samples_dropped] = std::uint64_t{3};
-	EXPECT_EQ(p.update(v), tilt1::bit(property::samples_dropped) | tilt1::bit(property::timestamp));
+	EXPECT_EQ(p.update(v), 0u);
+	v[property::pitch] = 1.5;
+	v[property::timestamp] = std::uint64_t{3000};
+	EXPECT_EQ(p.update(v), tilt1::bit(property::pitch) | tilt1::bit(property::samples_dropped) |
+				       tilt1::bit(property::timestamp));
 	EXPECT_EQ(std::get<std::uint64_t>(p.published()[property::samples_dropped]), 3u);
 }

@@ -43,7 +43,7 @@ TEST(TiltdPublish, FirstReadingPublishesEverythingOfTheReading)
 	EXPECT_EQ(mask, bit(property::pitch) | bit(property::roll) | bit(property::accuracy) |
 				bit(property::temperature) | bit(property::yaw_rate) | bit(property::stationary) |
 				bit(property::averaging) | bit(property::timestamp));
-	// SamplesDropped stays 0, as it was: announced when it changes.
+	// level() holds no SamplesDropped: nothing to carry with the reading.
 	EXPECT_EQ(mask, reading_properties() & ~bit(property::samples_dropped));
 	EXPECT_EQ(num(p.published()[property::pitch]), 1.0);
 }
