@@ -2,10 +2,11 @@
 # SPDX-License-Identifier: MIT
 # Install the Debian 12 packages a make target needs, and only those.
 #
-#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, bench, fuzz, sanitize, report, kernel, arm64vm, cross, deb, all
+#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, mqtt, bench, fuzz, sanitize, report, kernel, arm64vm, deb, cross, all
 #
 #   userspace  build libtilt, tiltd, tiltctl; run the unit tests and make demo
 #   dbus       the D-Bus integration tests (make test-dbus)
+#   mqtt       tilt-mqtt's tests against a real broker (make test-mqtt)
 #   bench      make bench (callgrind)
 #   fuzz       make fuzz: clang and its libFuzzer/sanitizer runtimes
 #   sanitize   make test-sanitize: valgrind (gcc's ASan/UBSan runtimes come
@@ -14,11 +15,11 @@
 #              reads its screenshot
 #   kernel     the driver: build, lint and the tests inside QEMU (make driver,
 #              make lint-driver, make test-kernel)
-#   arm64vm    make test-kernel-arm64 (with kernel): the arm64 system emulator,
-#              the cross compiler for the modules, fdtoverlay/fdtput
 #   cross      make cross, make test-cross: the arm64 cross compilers and
 #              qemu-user (the arm64 libraries are unpacked into a sysroot by
 #              scripts/cross.sh, never installed)
+#   arm64vm    make test-kernel-arm64 (with kernel): the arm64 system emulator,
+#              the cross compiler for the modules, fdtoverlay/fdtput
 #   deb        make deb, make test-deb: the package tools, DKMS and the 6.1
 #              headers it builds for, mmdebstrap for the throwaway root
 #
@@ -35,6 +36,7 @@ declare -A SETS=(
 		libgtest-dev libgmock-dev libbenchmark-dev python3 dbus-daemon
 		scdoc man-db libjs-chart.js"
 	[dbus]="dbus-daemon dbus-bin libglib2.0-bin systemd python3-gi gir1.2-glib-2.0"
+	[mqtt]="mosquitto mosquitto-clients libmosquitto-dev openssl"
 	[bench]="valgrind"
 	[fuzz]="clang libclang-rt-dev"
 	[sanitize]="valgrind"
@@ -43,18 +45,18 @@ declare -A SETS=(
 		device-tree-compiler dt-schema
 		qemu-system-x86 busybox-static cpio gzip xz-utils kmod
 		libiio-utils iiod gpiod"
-	[arm64vm]="qemu-system-arm gcc-aarch64-linux-gnu device-tree-compiler debian-archive-keyring"
 	[cross]="crossbuild-essential-arm64 qemu-user-static"
+	[arm64vm]="qemu-system-arm gcc-aarch64-linux-gnu device-tree-compiler debian-archive-keyring"
 	[deb]="dpkg-dev debhelper dh-dkms dkms lintian mmdebstrap linux-headers-amd64"
 )
 
 want=("$@")
 [ ${#want[@]} -gt 0 ] || want=(userspace)
-[ "${want[0]}" = all ] && want=(userspace dbus bench fuzz sanitize report kernel arm64vm cross deb)
+[ "${want[0]}" = all ] && want=(userspace dbus mqtt bench fuzz sanitize report kernel cross arm64vm deb)
 
 PKGS=()
 for set in "${want[@]}"; do
-	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus bench fuzz sanitize report kernel arm64vm cross deb all)" >&2; exit 2; }
+	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus mqtt bench fuzz sanitize report kernel arm64vm deb cross all)" >&2; exit 2; }
 	# shellcheck disable=SC2206 # the sets are word lists
 	PKGS+=(${SETS[$set]})
 done

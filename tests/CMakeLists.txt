@@ -16,6 +16,15 @@ foreach(src ${UNIT_TESTS})
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
 endforeach()
 
+# tilt-mqtt's unit tests, one binary: tests/unit/test_mqtt_*.cpp.
+file(GLOB MQTT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_mqtt_*.cpp)
+if(MQTT_UNIT_TESTS AND TARGET tilt_mqtt_core)
+  add_executable(test_mqtt ${MQTT_UNIT_TESTS})
+  target_link_libraries(test_mqtt PRIVATE tilt_mqtt_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_mqtt PRIVATE TILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_mqtt DISCOVERY_TIMEOUT 30)
+endif()
+
 # The fuzz harnesses; in every build their corpora and found crashers are replayed.
 add_subdirectory(fuzz)
 
@@ -34,3 +43,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
   add_subdirectory(report)
 endif()
+
+# The load generator of tests/reliability/load_test.sh: a test tool, no test itself.
+add_executable(load_client reliability/load_client.cpp)
+target_link_libraries(load_client PRIVATE PkgConfig::LIBSYSTEMD)
