@@ -3,17 +3,18 @@
 #
 #   make deps         install every Debian package any target needs (idempotent)
 #   make              build userspace into build/bin/ (and the driver, where kernel headers are installed)
-#   make test         unit, D-Bus integration, driver lint, driver in QEMU (6.1, 6.12)
+#   make test         unit, D-Bus, reliability, tilt-mqtt, report, fuzz (bounded), driver lint,
+#                     driver in QEMU (6.1, 6.12)
 #   make lint-driver  checkpatch --strict, W=1, sparse on 6.1 and 6.12; dt-schema checks
 #   make test-unit    GoogleTest suites and the CLI cases through CTest
 #   make test-dbus    tiltd on a private bus, real clients, the system integration files
 #   make test-mqtt    tilt-mqtt through a real mosquitto (plain, TLS), tiltd on a private bus
 #   make test-kernel  the driver's tests inside real kernels under QEMU
 #   make test-kernel-arm64 the driver on arm64 (6.1) under QEMU, probed from a device tree
-#   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); not in make test yet
+#   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); make test: TEST_FUZZ_SECONDS
 #   make test-sanitize unit + D-Bus tests under ASan+UBSan; tiltd under valgrind; not in make test yet
 #   make test-reliability kill -9 inside every atomic write (1000x), full and read-only state dirs
-#   make test-report  tiltctl report rendered in headless Chromium, its plots checked; not in make test yet
+#   make test-report  tiltctl report rendered in headless Chromium, its plots checked
 #   make demo         the main job, on the simulated sensor
 #   make bench        accuracy Monte Carlo and performance figures (printed, never asserted)
 #   make cross        ARCH=arm64 (the default, the only one): userspace in build-arm64/,
@@ -33,7 +34,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 60
-# Fuzzing time per harness for a bounded run (7 harnesses: 140 s, plus the clang build).
+# Fuzzing time per harness in make test (6 harnesses: 120 s, plus the clang build).
 TEST_FUZZ_SECONDS ?= 20
 ASAN_BUILD   ?= build-asan
 ARCH ?= $(shell dpkg --print-architecture 2>/dev/null)
@@ -66,10 +67,19 @@ driver:
 	bash scripts/kernels.sh headers >/dev/null
 	$(MAKE) -C driver
 
-test: deps
+# The package sets of the stages below, in one apt run; not `all`: make test
+# installs nothing it does not use (no cross toolchain, no packaging tools).
+TEST_SETS = userspace dbus mqtt report fuzz kernel
+
+test:
+	@bash scripts/deps.sh $(TEST_SETS)
 	@start=$$(date +%s); \
 	$(MAKE) --no-print-directory test-unit && \
 	$(MAKE) --no-print-directory test-dbus && \
+	$(MAKE) --no-print-directory test-reliability && \
+	$(MAKE) --no-print-directory test-mqtt && \
+	$(MAKE) --no-print-directory test-report && \
+	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(TEST_FUZZ_SECONDS) && \
 	$(MAKE) --no-print-directory lint-driver && \
 	$(MAKE) --no-print-directory test-kernel; rc=$$?; \
 	echo "make test: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
