@@ -55,7 +55,7 @@ std::uint64_t count_field(const json &doc, const char *key)
 	const json &v = field(doc, key);
 	if (!v.is_number_unsigned())
 		throw store_error(std::string("incomplete: field '") + key +
-				  "' must be a non-negative integer, found " + v.dump());
+				  "' must be a non-negative integer, found " + escaped_text(v.dump()));
 	return v.get<std::uint64_t>();
 }
 
@@ -64,7 +64,7 @@ stationary_period period_of(const json &row, std::size_t k)
 	const std::string where = "periods[" + std::to_string(k) + "]";
 	if (!row.is_array() || row.size() != 5)
 		throw store_error("incomplete: " + where +
-				  " must be [t_c, x_g, y_g, z_g, samples], found " + row.dump());
+				  " must be [t_c, x_g, y_g, z_g, samples], found " + escaped_text(row.dump()));
 	for (std::size_t i = 0; i < 4; ++i)
 		if (!row[i].is_number() || !std::isfinite(row[i].get<double>()))
 			throw store_error("value out of range: " + where + "[" + std::to_string(i) +
@@ -75,13 +75,13 @@ stationary_period period_of(const json &row, std::size_t k)
 	stationary_period p;
 	p.temperature = celsius(row[0].get<double>());
 	if (p.temperature.value() < t_lo || p.temperature.value() > t_hi)
-		throw store_error("value out of range: " + where + " temperature " + row[0].dump() +
+		throw store_error("value out of range: " + where + " temperature " + escaped_text(row[0].dump()) +
 				  " °C (expected -60…150)");
 	for (std::size_t i = 0; i < 3; ++i) {
 		p.accel[i] = g_force(row[i + 1].get<double>());
 		if (std::fabs(p.accel[i].value()) > accel_max)
 			throw store_error("value out of range: " + where + " acceleration " +
-					  row[i + 1].dump() + " g (beyond the ±2 g range)");
+					  escaped_text(row[i + 1].dump()) + " g (beyond the ±2 g range)");
 	}
 	p.samples = row[4].get<std::uint64_t>();
 	return p;
@@ -150,10 +150,10 @@ tracker_load_result tracker_from_json_text(std::string_view text, const tracker_
 		if (tag == doc.end() || !tag->is_string() || *tag != tracker_format_tag)
 			throw store_error("wrong format tag: expected \"format\": \"" +
 					  std::string(tracker_format_tag) + "\", found " +
-					  (tag == doc.end() ? std::string("none") : tag->dump()));
+					  (tag == doc.end() ? std::string("none") : escaped_text(tag->dump())));
 		const json &ver = field(doc, "version");
 		if (!ver.is_number_integer() || ver.get<long long>() != tracker_format_version)
-			throw store_error("unsupported version " + ver.dump() + " (supported: " +
+			throw store_error("unsupported version " + escaped_text(ver.dump()) + " (supported: " +
 					  std::to_string(tracker_format_version) + ")");
 		const std::string stored = string_field(doc, "crc32");
 		json body = doc;

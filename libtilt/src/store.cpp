@@ -375,13 +375,13 @@ calibration parse_checked(std::string_view text, const std::optional<part_identi
 	if (fmt_it == doc.end() || !fmt_it->is_string() || *fmt_it != calibration_format_tag)
 		throw store_error("wrong format tag: expected \"format\": \"" +
 				  std::string(calibration_format_tag) + "\", found " +
-				  (fmt_it == doc.end() ? std::string("none") : fmt_it->dump()));
+				  (fmt_it == doc.end() ? std::string("none") : escaped_text(fmt_it->dump())));
 
 	const json &ver = reader::field(doc, "version", "");
 	if (!ver.is_number_integer())
 		throw store_error(reader::type_error("version", "an integer", ver));
 	if (ver.get<long long>() != calibration_format_version)
-		throw store_error("unsupported version " + ver.dump() + " (supported: " +
+		throw store_error("unsupported version " + escaped_text(ver.dump()) + " (supported: " +
 				  std::to_string(calibration_format_version) + ")");
 
 	const std::string stored = reader::string(doc, "crc32", "");
@@ -407,7 +407,7 @@ calibration parse_checked(std::string_view text, const std::optional<part_identi
 		throw store_error(reader::type_error("accel_axes", "an integer", axes_n));
 	const long long n = axes_n.get<long long>();
 	if (n != 2 && n != 3)
-		throw store_error("value out of range: accel_axes is " + axes_n.dump() +
+		throw store_error("value out of range: accel_axes is " + escaped_text(axes_n.dump()) +
 				  " (must be 2 or 3)");
 	cal.accel_axes = static_cast<unsigned>(n);
 
