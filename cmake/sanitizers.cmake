@@ -14,6 +14,13 @@ if(TILT_SANITIZE OR TILT_FUZZ)
                            -fno-omit-frame-pointer)
   add_compile_options(${TILT_SANITIZER_FLAGS})
   add_link_options(${TILT_SANITIZER_FLAGS})
+  # gcc 12's ASan instrumentation makes -Wmaybe-uninitialized report libstdc++'s
+  # own std::function inside <regex> (tests/unit/tiltd_sensor_link_test.cpp), a
+  # false positive that -Werror turns into a failed build; the plain build keeps
+  # the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 if(TILT_FUZZ)
