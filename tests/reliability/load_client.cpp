@@ -232,6 +232,7 @@ struct caller {
 	std::uint64_t max_dropped = 0, not_running = 0, no_pitch = 0;
 	double max_latency = 0.0;
 	std::string first_error;
+	std::string first_bad; // the first snapshot not running with a Pitch: when, what
 };
 
 struct load {
@@ -320,10 +321,19 @@ int on_reply(sd_bus_message *m, void *u, sd_bus_error *) noexcept
 		++c.after_slow;
 	if (d.has_dropped && d.dropped > c.max_dropped)
 		c.max_dropped = d.dropped;
-	if (!d.has_state || d.state != "running")
+	const bool running = d.has_state && d.state == "running";
+	const bool pitch = d.has_pitch && std::isfinite(d.pitch);
+	if (!running)
 		++c.not_running;
-	if (!d.has_pitch || !std::isfinite(d.pitch))
+	if (!pitch)
 		++c.no_pitch;
+	if ((!running || !pitch) && c.first_bad.empty()) {
+		char what[160];
+		std::snprintf(what, sizeof(what), "at %.3f s: SensorState '%s', Pitch %s%g", t,
+			      d.has_state ? d.state.c_str() : "(none)", d.has_pitch ? "" : "(none) ",
+			      d.has_pitch ? d.pitch : 0.0);
+		c.first_bad = what;
+	}
 	return 0;
 }
 
@@ -526,19 +536,23 @@ void print_json(load &l, double load_end)
 	std::printf("\n  ],\n  \"callers\": [");
 	for (std::size_t i = 0; i < l.callers.size(); ++i) {
 		const auto &c = *l.callers[i];
-		std::string err;
-		for (const char ch : c.first_error)
-			if (ch != '"' && ch != '\\' && static_cast<unsigned char>(ch) >= 0x20)
-				err += ch;
+		const auto plain = [](const std::string &in) {
+			std::string out;
+			for (const char ch : in)
+				if (ch != '"' && ch != '\\' && static_cast<unsigned char>(ch) >= 0x20)
+					out += ch;
+			return out;
+		};
+		const std::string err = plain(c.first_error), bad = plain(c.first_bad);
 		std::printf("%s\n    {\"id\": %u, \"sent\": %llu, \"answered\": %llu, \"errors\": %llu, \"skipped\": %llu, "
 			    "\"after_slow\": %llu, \"max_dropped\": %llu, \"not_running\": %llu, \"no_pitch\": %llu, "
-			    "\"max_latency\": %.4f, \"first_error\": \"%s\"}",
+			    "\"max_latency\": %.4f, \"first_error\": \"%s\", \"first_bad\": \"%s\"}",
 			    i ? "," : "", c.id, static_cast<unsigned long long>(c.sent),
 			    static_cast<unsigned long long>(c.answered), static_cast<unsigned long long>(c.errors),
 			    static_cast<unsigned long long>(c.skipped), static_cast<unsigned long long>(c.after_slow),
 			    static_cast<unsigned long long>(c.max_dropped),
 			    static_cast<unsigned long long>(c.not_running),
-			    static_cast<unsigned long long>(c.no_pitch), c.max_latency, err.c_str());
+			    static_cast<unsigned long long>(c.no_pitch), c.max_latency, err.c_str(), bad.c_str());
 	}
 	std::printf("\n  ]\n}\n");
 }

@@ -91,6 +91,18 @@ unset NOTIFY_SOCKET WATCHDOG_USEC
 pass "tiltd starts with the watchdog on (WATCHDOG_USEC=$watchdog_usec, NOTIFY_SOCKET of the test)"
 check "tiltd told the listener READY=1" grep -q ' READY=1$' "$work/notify.log"
 check "SamplesDropped is 0 before the load" test "$(prop_busctl SamplesDropped)" = 0
+# The name is on the bus before the first batch is averaged: until then Pitch
+# is NaN ("not available", as it should be). The load asserts a reading in
+# every snapshot, so it starts once there is one.
+first_reading() {
+	local i p
+	for i in $(seq 100); do
+		p=$(prop_busctl Pitch)
+		case $p in '' | *nan* | *NaN*) sleep 0.1 ;; *) return 0 ;; esac
+	done
+	return 1
+}
+check "tiltd publishes a finite Pitch before the load" first_reading
 
 bus_ticks() { awk '{print $14 + $15}' "/proc/$BUS_PID/stat"; }
 bus_before=$(bus_ticks)
@@ -190,8 +202,10 @@ first_errors = [c["first_error"] for c in callers if c["first_error"]]
 check(len(callers) == n_callers and errors == 0 and all(c["answered"] > 0 for c in callers),
       f"every GetSnapshot answered without error: {answered} answers to {n_callers} callers, {errors} errors"
       + (f" ({first_errors[0]})" if first_errors else ""))
-check(all(c["not_running"] == 0 and c["no_pitch"] == 0 for c in callers),
-      "every snapshot says SensorState running with a finite Pitch")
+bad = [c for c in callers if c["not_running"] or c["no_pitch"]]
+check(not bad, "every snapshot says SensorState running with a finite Pitch"
+      + (f": {sum(c['not_running'] for c in bad)} not running, {sum(c['no_pitch'] for c in bad)} without "
+         f"a Pitch; first {min((c['first_bad'] for c in bad), key=lambda w: float(w.split()[1]))}" if bad else ""))
 sent = sum(c["sent"] for c in callers)
 skipped = sum(c["skipped"] for c in callers)
 note(f"GetSnapshot: {sent} sent ({sent / load_end:.0f}/s of {n_callers * 100} asked; {skipped} ticks "
