@@ -11,6 +11,10 @@ install(TARGETS tiltctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_library(tilt1_common STATIC common/property_values.cpp common/publish_policy.cpp)
 target_include_directories(tilt1_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(tilt1_common PUBLIC tilt PkgConfig::LIBSYSTEMD)
+# The INI dialect and value readers of tiltd.conf and tilt-mqtt.conf.
+add_library(tilt_config STATIC common/config_values.cpp)
+target_include_directories(tilt_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(tilt_config PUBLIC PkgConfig::INIH)
 
 file(GLOB TILTD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/*.cpp)
 if(TILTD_SOURCES)
@@ -19,8 +23,8 @@ if(TILTD_SOURCES)
   add_library(tiltd_core STATIC ${TILTD_SOURCES})
   target_include_directories(tiltd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tiltd
                              ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  target_link_libraries(tiltd_core PUBLIC tilt tilt1_common CLI11::CLI11 PkgConfig::LIBSYSTEMD
-                        PkgConfig::LIBGPIODCXX PkgConfig::INIH)
+  target_link_libraries(tiltd_core PUBLIC tilt tilt1_common tilt_config CLI11::CLI11
+                        PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIODCXX PkgConfig::INIH)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)
     add_executable(tiltd ${CMAKE_CURRENT_SOURCE_DIR}/tiltd/main.cpp)
     target_link_libraries(tiltd PRIVATE tiltd_core)

@@ -180,13 +180,15 @@
     <!-- Write the pending calibration atomically to the store and apply it. -->
     <method name="Commit"/>
     <!-- Drop captures and the pending calibration; with `factory`, also delete
-         the stored calibration and run uncalibrated. -->
+         the stored calibration and run uncalibrated. StoreFailed when the file
+         cannot be deleted: then nothing is dropped. -->
     <method name="Reset">
       <arg name="factory" type="b" direction="in"/>
     </method>
     <!-- Forget the stationary periods the offset tracking has seen: no
-         correction until new ones are seen; the empty state is saved.
-         InvalidArgument when tracking is off or idle. -->
+         correction until new ones are seen; the empty state is saved first.
+         InvalidArgument when tracking is off or idle; StoreFailed when the
+         state cannot be saved, and then nothing is forgotten. -->
     <method name="ResetOffsetTracking"/>
     <!-- The active calibration as a store file (JSON). -->
     <method name="Export">

@@ -23,7 +23,7 @@ file(GLOB TILT_MQTT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER TILT_MQTT_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(tilt_mqtt_core STATIC ${TILT_MQTT_SOURCES})
 target_include_directories(tilt_mqtt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tilt_mqtt_core PUBLIC tilt tilt1_common PkgConfig::LIBMOSQUITTO
+target_link_libraries(tilt_mqtt_core PUBLIC tilt tilt1_common tilt_config PkgConfig::LIBMOSQUITTO
                       PkgConfig::INIH PkgConfig::LIBSYSTEMD nlohmann_json::nlohmann_json)
 
 add_executable(tilt-mqtt main.cpp)

@@ -14,6 +14,8 @@
 
 #include <ini.h>
 
+#include "config_values.hpp"
+
 #include "tilt/error.hpp"
 #include "tilt/message_text.hpp"
 #include "tilt/read_file.hpp"
@@ -44,35 +46,9 @@ std::string topic_prefix_problem(const std::string &prefix)
 
 namespace {
 
-std::optional<double> parse_double(const std::string &s)
-{
-	if (s.empty())
-		return std::nullopt;
-	errno = 0;
-	char *end = nullptr;
-	const double v = std::strtod(s.c_str(), &end);
-	if (errno != 0 || end == s.c_str() || *end != '\0' || !std::isfinite(v))
-		return std::nullopt;
-	return v;
-}
-
-std::optional<unsigned long> parse_unsigned(const std::string &s)
-{
-	if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
-		return std::nullopt;
-	errno = 0;
-	const unsigned long v = std::strtoul(s.c_str(), nullptr, 10);
-	if (errno != 0)
-		return std::nullopt;
-	return v;
-}
-
-std::string number(double v)
-{
-	std::ostringstream o;
-	o << v;
-	return o.str();
-}
+using tilt_config::parse_double;
+using tilt_config::parse_unsigned;
+using tilt_config::number;
 
 // Applies a value; returns why it was refused, or "".
 using setter = std::function<std::string(settings &, const std::string &)>;
@@ -232,20 +208,6 @@ int on_value(void *user, const char *section, const char *name, const char *valu
 	}
 }
 
-// tiltd.conf's dialect (inih's run-time options in Debian's build), except that
-// the first problem stops the parse: inih then answers with its line.
-void set_inih_dialect()
-{
-	ini_allow_multiline = false;
-	ini_allow_bom = true;
-	ini_allow_inline_comments = true;
-	ini_allow_no_value = true;
-	ini_stop_on_first_error = true;
-	ini_use_stack = false;
-	ini_allow_realloc = true;
-	ini_max_line = static_cast<int>(max_config_bytes) + 2;
-}
-
 std::string at_line(int n) { return "config: line " + std::to_string(n) + ": "; }
 
 } // namespace
@@ -254,7 +216,8 @@ settings parse_settings(const std::string &ini_text, const std::string &hostname
 {
 	if (ini_text.find('\0') != std::string::npos)
 		throw config_error("config: the file holds a NUL byte");
-	set_inih_dialect();
+	// tiltd.conf's dialect, except that the first problem stops the parse.
+	tilt_config::set_inih_dialect(tilt_config::on_problem::stop, max_config_bytes + 2);
 	parse_state st;
 	const int rc = ini_parse_string(ini_text.c_str(), on_value, &st);
 	if (st.failure)

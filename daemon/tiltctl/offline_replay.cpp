@@ -81,20 +81,6 @@ void write_row(row_output &out, const tilt::reading &r)
 	out.put(std::string_view(buf, n > 0 ? std::min(static_cast<std::size_t>(n), sizeof(buf) - 1) : 0));
 }
 
-std::optional<double> metadata_number(const tilt::capture_metadata &meta, const char *key)
-{
-	const std::string v = metadata_value(meta, key);
-	if (v.empty())
-		return std::nullopt;
-	try {
-		const auto list = parse_number_list(v, key);
-		if (list.size() == 1)
-			return list.front();
-	} catch (const usage_error &) {
-	}
-	return std::nullopt;
-}
-
 void print_summary(const tilt::reading &r, const tilt::replay_backend &src,
 		   const tilt::pipeline &p, const replay_tracking *tracking, context &ctx)
 {

@@ -55,6 +55,20 @@ std::string metadata_value(const tilt::capture_metadata &meta, std::string_view 
 	return {};
 }
 
+std::optional<double> metadata_number(const tilt::capture_metadata &meta, std::string_view key)
+{
+	const std::string v = metadata_value(meta, key);
+	if (v.empty())
+		return std::nullopt;
+	try {
+		const auto list = parse_number_list(v, key);
+		if (list.size() == 1)
+			return list.front();
+	} catch (const usage_error &) {
+	}
+	return std::nullopt;
+}
+
 void refuse_options_as_values(CLI::App &cmd)
 {
 	const CLI::Validator not_an_option(

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,6 +25,10 @@ void require_range(std::string_view option, double v, double lo, double hi);
 
 // The value of a "key=value" metadata comment, or empty.
 [[nodiscard]] std::string metadata_value(const tilt::capture_metadata &meta, std::string_view key);
+// The one number under `key` (pitch_deg of a simulated capture); none when the
+// key is absent or holds anything else.
+[[nodiscard]] std::optional<double> metadata_number(const tilt::capture_metadata &meta,
+						    std::string_view key);
 
 // CLI11 reads "--name=" as "--name" and takes the next argument for its value,
 // even another option ("--angles= --seed 3" set --angles to "--seed"). No text

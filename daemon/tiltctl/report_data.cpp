@@ -246,20 +246,6 @@ struct error_run {
 	std::vector<std::string> files;
 };
 
-std::optional<double> metadata_number(const tilt::capture_metadata &meta, const char *key)
-{
-	const std::string v = metadata_value(meta, key);
-	if (v.empty())
-		return std::nullopt;
-	try {
-		const auto list = parse_number_list(v, key);
-		if (list.size() == 1)
-			return list.front();
-	} catch (const usage_error &) {
-	}
-	return std::nullopt;
-}
-
 void replay_capture(const std::string &path, const tilt::calibration &cal, std::size_t average,
 		    error_run &run)
 {

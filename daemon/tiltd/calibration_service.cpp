@@ -164,6 +164,10 @@ void calibration_service::save_and_apply(const tilt::calibration &cal)
 			std::filesystem::create_hard_link(path, aside);
 		}
 		tilt::save_calibration(path, cal);
+	} catch (const tilt::not_durable_error &e) {
+		// On disk now, and what a restart loads: applied, so that the running
+		// daemon and the file agree. Only its durability is in doubt.
+		log_warning(std::string("Committed, but the commit may not survive a power loss: ") + e.what());
 	} catch (const std::exception &e) {
 		std::error_code ec;
 		if (!aside.empty() && std::filesystem::equivalent(path, aside, ec))
@@ -304,16 +308,20 @@ void calibration_service::commit()
 
 void calibration_service::reset(bool factory)
 {
+	// The file first: a factory reset that cannot delete it (a read-only state
+	// directory) fails with nothing changed, captures and pending included.
+	const auto path = calibration_path();
+	if (factory) {
+		std::error_code ec;
+		std::filesystem::remove(path, ec);
+		if (ec)
+			throw bus_error(error::store_failed, "cannot delete " + path.string() + ": " + ec.message());
+	}
 	cancel_capture();
 	captures_.clear();
 	pending_.reset();
 	if (!factory)
 		return;
-	const auto path = calibration_path();
-	std::error_code ec;
-	std::filesystem::remove(path, ec);
-	if (ec)
-		throw bus_error(error::store_failed, "cannot delete " + path.string() + ": " + ec.message());
 	refusal_.clear();
 	apply({});
 	log_notice("Factory reset: stored calibration deleted, running uncalibrated");

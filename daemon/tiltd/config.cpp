@@ -18,6 +18,7 @@
 #include <ini.h>
 #include <sys/stat.h>
 
+#include "config_values.hpp"
 #include "dummy_scenario.hpp"
 #include "tilt/error.hpp"
 #include "tilt/message_text.hpp"
@@ -26,29 +27,9 @@ namespace tiltd {
 
 namespace {
 
-std::optional<double> parse_double(const std::string &s)
-{
-	if (s.empty())
-		return std::nullopt;
-	errno = 0;
-	char *end = nullptr;
-	const double v = std::strtod(s.c_str(), &end);
-	if (errno != 0 || end == s.c_str() || *end != '\0' || !std::isfinite(v))
-		return std::nullopt;
-	return v;
-}
-
-std::optional<unsigned long> parse_unsigned(const std::string &s)
-{
-	if (s.empty() || s[0] == '-' || s[0] == '+')
-		return std::nullopt;
-	errno = 0;
-	char *end = nullptr;
-	const unsigned long v = std::strtoul(s.c_str(), &end, 10);
-	if (errno != 0 || end == s.c_str() || *end != '\0')
-		return std::nullopt;
-	return v;
-}
+using tilt_config::parse_double;
+using tilt_config::parse_unsigned;
+using tilt_config::number;
 
 std::optional<bool> parse_bool(const std::string &s)
 {
@@ -57,13 +38,6 @@ std::optional<bool> parse_bool(const std::string &s)
 	if (s == "0" || s == "no" || s == "false" || s == "off")
 		return false;
 	return std::nullopt;
-}
-
-std::string number(double v)
-{
-	std::ostringstream o;
-	o << v;
-	return o.str();
 }
 
 // Applies a value; returns why it was refused, or an empty string.
@@ -296,26 +270,9 @@ std::string_view trim(std::string_view s)
 // max_config_bytes); inih's line buffer may grow to twice that.
 constexpr std::size_t max_line_bytes = max_config_bytes;
 
-// The INI dialect of tiltd.conf is inih's, set here because Debian's libinih
-// makes its build options run-time variables: [section], key = value (or
-// key: value), full-line comments with # or ;, an inline comment after
-// whitespace and ;, a UTF-8 byte order mark; no continuation lines (an indented
-// key is a key); a line that is neither form is handed to us (value NULL) so it
-// can be named; lines of any length up to max_line_bytes (a heap buffer that
-// grows). The handler gets no line number in Debian's build
-// (INI_HANDLER_LINENO 0): our reader counts the lines it hands over.
-void set_inih_dialect()
-{
-	ini_allow_multiline = false;
-	ini_allow_bom = true;
-	ini_allow_inline_comments = true;
-	ini_allow_no_value = true;
-	ini_stop_on_first_error = false;
-	ini_use_stack = false;
-	ini_allow_realloc = true;
-	ini_max_line = static_cast<int>(2 * max_line_bytes + 3);
-}
-
+// The INI dialect (config_values.hpp) with a warning per problem line. Lines of
+// any length up to max_line_bytes reach our reader, which names the line, since
+// inih's handler gets no line number in Debian's build.
 // State shared by the reader and the handler of one parse. Neither lets an
 // exception into inih (C): the first one is kept and rethrown after the parse.
 struct ini_parse_state {
@@ -448,7 +405,7 @@ int on_ini_value(void *user, const char *section, const char *name, const char *
 
 std::map<std::string, ini_entry> parse_ini(std::string_view text, std::vector<std::string> &warnings)
 {
-	set_inih_dialect();
+	tilt_config::set_inih_dialect(tilt_config::on_problem::continue_parse, 2 * max_line_bytes + 3);
 	ini_parse_state st(text, warnings);
 	const int rc = ini_parse_stream(read_ini_line, &st, on_ini_value, &st);
 	if (st.failure)

@@ -551,7 +551,12 @@ void manager::reset_offset_tracking()
 	if (!pipeline_ || !tracking_.active())
 		throw bus_error(tilt1::error::invalid_argument,
 				"no offset tracking to reset: " + tracking_.status(tilt::celsius{25.0}).state);
-	tracking_.reset(*pipeline_);
+	try {
+		tracking_.reset(*pipeline_);
+	} catch (const tilt::error &e) {
+		throw bus_error(tilt1::error::store_failed,
+				std::string("offset tracking not reset: ") + e.what());
+	}
 }
 
 // --- GPIO, steering, reload ------------------------------------------------------

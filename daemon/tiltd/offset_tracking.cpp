@@ -87,12 +87,21 @@ void offset_tracking_service::on_new_calibration(const tilt::calibration &cal,
 	}
 }
 
-void offset_tracking_service::reset(tilt::pipeline &p) noexcept
+void offset_tracking_service::reset(tilt::pipeline &p)
 {
 	if (!tracking_)
 		return;
+	// The empty state is saved before the tracker forgets anything: a state
+	// directory that refuses it leaves the periods, the file and the correction
+	// as they were, and the caller gets the error.
+	tilt::offset_tracker empty = tracking_->tracker();
+	empty.reset();
+	try {
+		tilt::save_tracker_state(path_, empty, binding_);
+	} catch (const tilt::not_durable_error &e) {
+		log_warning(std::string("offset tracking: the reset may not survive a power loss: ") + e.what());
+	}
 	tracking_->reset(p);
-	save();
 }
 
 void offset_tracking_service::stop(tilt::pipeline &p) noexcept

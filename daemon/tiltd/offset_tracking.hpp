@@ -45,8 +45,9 @@ public:
 	void on_sample(const tilt::sample &s, tilt::pipeline &p) noexcept;
 	// A new calibration (Commit, Import, Reset, SIGHUP reload): start afresh.
 	void on_new_calibration(const tilt::calibration &cal, tilt::pipeline &p) noexcept;
-	// ResetOffsetTracking: forget every period; the empty state is saved.
-	void reset(tilt::pipeline &p) noexcept;
+	// ResetOffsetTracking: forget every period once the empty state is saved.
+	// Throws tilt::store_error (nothing forgotten) when it cannot be saved.
+	void reset(tilt::pipeline &p);
 	// The service stops (shutdown): the period in progress ends and is saved.
 	void stop(tilt::pipeline &p) noexcept;
 

@@ -232,9 +232,10 @@ void atomic_file::commit()
 	const unique_fd dfd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
 	if (!dfd || ::fsync(dfd.get()) < 0) {
 		const int e = errno;
-		throw write_error(d.target, "the file is in place but syncing " + dir.string() +
-						    " failed: " + errno_text(e),
-				  e);
+		const std::string reason =
+			"the file is in place but syncing " + dir.string() + " failed: " + errno_text(e);
+		throw not_durable_error("cannot write " + d.target.string() + ": " + reason,
+					d.target.string(), reason, e);
 	}
 }
 

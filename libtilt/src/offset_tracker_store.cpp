@@ -215,6 +215,8 @@ void save_tracker_state(const std::filesystem::path &path, const offset_tracker 
 	const std::string text = tracker_to_json_text(t, b);
 	try {
 		write_file_atomically(path, text, 0644);
+	} catch (const not_durable_error &) {
+		throw; // in place: the caller must know it was replaced
 	} catch (const file_error &e) {
 		throw store_error("cannot save the offset tracker state to " + path.string() + ": " +
 				  e.reason());

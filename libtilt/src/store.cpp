@@ -522,6 +522,8 @@ void save_calibration(const std::filesystem::path &path, const calibration &cal)
 	const std::string text = to_json_text(cal);
 	try {
 		write_file_atomically(path, text, 0644);
+	} catch (const not_durable_error &) {
+		throw; // in place: the caller must know it was replaced
 	} catch (const file_error &e) {
 		throw store_error("cannot save calibration to " + path.string() + ": " + e.reason());
 	}

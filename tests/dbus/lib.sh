@@ -104,17 +104,21 @@ ping_tiltd() {
 
 # start_tiltd SCENARIO [TILTD_OPTION...]: tiltd on the dummy backend; the state
 # directory is the same for every run, so a restart finds the stored calibration.
+# TILTD_WRAP (an array: a command tiltd runs under, valgrind) and TILTD_START_S
+# (how long it may take to own its name, 15 s) are for tests/valgrind.
+TILTD_WRAP=()
+TILTD_START_S=15
 start_tiltd() {
 	STATE=$work/state
 	tiltd_runs=$((tiltd_runs + 1))
 	local log=$work/tiltd.$tiltd_runs.log
 	# An empty configuration file: the command line says everything.
 	: >"$work/tiltd.conf"
-	"$tiltd_bin" --config="$work/tiltd.conf" --bus-address="$ADDR" --backend=dummy \
+	"${TILTD_WRAP[@]}" "$tiltd_bin" --config="$work/tiltd.conf" --bus-address="$ADDR" --backend=dummy \
 		--dummy-scenario="$1" --state-dir="$STATE" --log=stderr "${@:2}" >"$log" 2>&1 &
 	TILTD_PID=$!
 	local i
-	for i in $(seq 150); do
+	for i in $(seq $((TILTD_START_S * 10))); do
 		if ! kill -0 "$TILTD_PID" 2>/dev/null; then
 			sed 's/^/        tiltd: /' "$log"
 			TILTD_PID=

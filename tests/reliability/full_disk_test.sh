@@ -137,6 +137,13 @@ check "factory Reset on a read-only directory: StoreFailed (cannot delete)" \
 	gdbus_error_is org.tiltd.Error.StoreFailed org.tiltd.Tilt1.Calibration.Reset true
 check "…the file still there and still applied" \
 	bash -c "cmp '$work/state/calibration.json' '$work/old.json' && [ \"\$('$TILTCTL' export --bus-address='$ADDR')\" = \"\$(cat '$work/old.json')\" ] && [ \"\$('$TILTCTL' get CalibrationState --bus-address='$ADDR')\" = zero ]"
+check "…and the pending calibration it would have dropped is still pending" \
+	test "$("$TILTCTL" get Pending --bus-address="$ADDR")" = yes
+seen_before=$(prop_value OffsetPeriodsSeen)
+check "ResetOffsetTracking on a read-only directory: StoreFailed" \
+	gdbus_error_is org.tiltd.Error.StoreFailed org.tiltd.Tilt1.Calibration.ResetOffsetTracking
+check "…the tracker state on disk untouched and nothing forgotten (OffsetPeriodsSeen $seen_before)" \
+	bash -c "cmp '$work/state/offset_tracker.json' '$work/old-tracker.json' && [ \"\$('$TILTCTL' get OffsetPeriodsSeen --bus-address='$ADDR')\" = '$seen_before' ]"
 stop_tiltd
 start_tiltd pitch=0,roll=0 || fail "tiltd starts on a read-only state directory"
 check "tiltd starts on the read-only directory with the calibration on disk" \

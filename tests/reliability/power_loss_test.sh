@@ -3,7 +3,7 @@
 # Power loss during a write: kill -9 at random moments inside the atomic write of
 # tiltd's Calibration.Commit (the calibration, then the offset tracker's state),
 # POWER_LOSS_ITERATIONS times (1000), and of `tiltctl calibrate -o PATH` and
-# `tiltctl export PATH`, POWER_LOSS_TILTCTL_ITERATIONS times each (300: each
+# `tiltctl export PATH`, POWER_LOSS_TILTCTL_ITERATIONS times each (1000 too; each
 # costs a process start, slow on a loaded machine). After every kill the file is
 # exactly the old or the new one, and the restarted tiltd reports the
 # calibration on disk and has removed the temp files the kill left
@@ -20,7 +20,7 @@ build=$(cd "${1:-$src/build}" && pwd) || { echo "power_loss_test: no build direc
 tiltd_bin=$build/bin/tiltd
 tiltctl_bin=$build/bin/tiltctl
 iterations=${POWER_LOSS_ITERATIONS:-1000}
-tiltctl_iterations=${POWER_LOSS_TILTCTL_ITERATIONS:-300}
+tiltctl_iterations=${POWER_LOSS_TILTCTL_ITERATIONS:-1000}
 # Debian's interpreter: python3-gi is installed for it, not for another python3 on PATH.
 py=/usr/bin/python3
 for b in "$tiltd_bin" "$tiltctl_bin"; do

@@ -209,6 +209,37 @@ TEST_F(service_test, ComputeCommitStoresAndAppliesResetDeletes)
 	EXPECT_FALSE(fs::exists(service_.calibration_path()));
 }
 
+// A factory reset that cannot delete the file (here: a directory in its place,
+// which no remove() takes; a read-only state directory in
+// tests/reliability/full_disk_test.sh) fails with nothing changed: the captures
+// and the pending calibration it would have dropped are kept.
+TEST_F(service_test, AFactoryResetThatCannotDeleteTheFileDropsNothing)
+{
+	start("pitch=0,roll=0");
+	answer a;
+	service_.capture("level", 300, std::make_unique<recording_reply>(a));
+	run_samples(3000);
+	ASSERT_TRUE(a.position.has_value()) << a.error_name << ": " << a.message;
+	(void)service_.compute("zero");
+	ASSERT_TRUE(service_.pending());
+	fs::create_directories(service_.calibration_path() / "in-the-way");
+
+	std::string name;
+	try {
+		service_.reset(true);
+	} catch (const bus_error &e) {
+		name = e.name();
+	}
+	EXPECT_EQ(name, error::store_failed);
+	EXPECT_TRUE(service_.pending()) << "the pending calibration is kept";
+	EXPECT_EQ(service_.captures().size(), 1u) << "the capture is kept";
+
+	fs::remove_all(service_.calibration_path());
+	service_.reset(true);
+	EXPECT_FALSE(service_.pending());
+	EXPECT_TRUE(service_.captures().empty());
+}
+
 // Issue: the journal fields of this line viewed freed temporaries.
 TEST_F(service_test, ARefusedFileIsLoggedWithItsPathAndMovedAsideOnCommit)
 {

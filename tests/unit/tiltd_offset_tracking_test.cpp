@@ -11,6 +11,7 @@
 
 #include "offset_tracking.hpp"
 #include "temp_dir.hpp"
+#include "tilt/error.hpp"
 #include "tilt/part_model.hpp"
 
 using namespace tilt;
@@ -126,6 +127,32 @@ TEST(TiltdOffsetTracking, ANewCalibrationAndResetStartAfresh)
 	offset_tracking_service again;
 	again.start(true, dir.path(), "adxc1501", "4711", zero_calibration(2e-4), p);
 	EXPECT_EQ(again.status(celsius(22.0)).periods_seen, 0u); // the reset was saved
+}
+
+// A reset whose empty state cannot be saved (here: a directory where the file
+// goes; a read-only state directory in tests/reliability/full_disk_test.sh)
+// throws and forgets nothing: periods, correction and the file stay.
+TEST(TiltdOffsetTracking, AResetThatCannotBeSavedForgetsNothing)
+{
+	temp_dir dir;
+	const auto cal = zero_calibration();
+	pipeline p({}, cal);
+	offset_tracking_service svc;
+	svc.start(true, dir.path(), "adxc1501", "4711", cal, p);
+	drive(svc, p, 8, 5);
+	const auto before = svc.status(celsius(22.0));
+	ASSERT_EQ(before.periods_seen, 8u);
+	const auto correction = p.offset_correction().at(celsius(22.0));
+	ASSERT_TRUE(correction[2].tracked);
+	std::filesystem::remove(dir / "offset_tracker.json");
+	std::filesystem::create_directories(dir / "offset_tracker.json" / "in-the-way");
+
+	EXPECT_THROW(svc.reset(p), tilt::store_error);
+	const auto after = svc.status(celsius(22.0));
+	EXPECT_EQ(after.periods_seen, before.periods_seen);
+	EXPECT_EQ(after.correction_mg, before.correction_mg);
+	EXPECT_EQ(p.offset_correction().at(celsius(22.0))[2].offset.value(), correction[2].offset.value());
+	EXPECT_TRUE(std::filesystem::is_directory(dir / "offset_tracker.json"));
 }
 
 TEST(TiltdOffsetTracking, OffOrUncalibratedTracksNothing)

@@ -44,7 +44,8 @@ public:
 	[[nodiscard]] std::ostream &stream();
 
 	// Flush, fsync, rename over the target, fsync the directory. Throws
-	// file_error naming the step; the target is replaced only if rename ran.
+	// file_error naming the step; the target is replaced only if rename ran,
+	// and then the error is not_durable_error (the directory sync failed).
 	void commit();
 
 	[[nodiscard]] const std::filesystem::path &target() const;

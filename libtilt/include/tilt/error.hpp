@@ -51,6 +51,14 @@ private:
 	int code_;
 };
 
+// The file was renamed into place (readers see the new contents) but syncing
+// its directory failed: the replacement may not survive a power loss. A caller
+// that applies what it wrote applies it, since that is what is on disk now.
+class not_durable_error : public file_error {
+public:
+	using file_error::file_error;
+};
+
 // A sample source failed: cannot open, configure or read the sensor.
 class backend_error : public error {
 public:

@@ -74,7 +74,7 @@ tracker_load_result tracker_from_json_text(std::string_view text, const tracker_
 					   std::string_view source = "offset tracker state");
 
 // Atomic and durable, as save_calibration(); store_error on failure (the previous
-// file intact).
+// file intact), not_durable_error when only the directory sync failed.
 void save_tracker_state(const std::filesystem::path &path, const offset_tracker &t,
 			const tracker_binding &b);
 // A missing file is status missing (into reset); anything else unreadable throws.

@@ -60,7 +60,9 @@ inline constexpr std::size_t max_calibration_bytes = std::size_t{1} << 20;
 // Write atomically and durably (tilt/atomic_file.hpp): a temp file of a unique
 // name in the same directory, fsync, rename over `path`, fsync the directory. On
 // failure the previous file is intact, the temp file is gone and store_error says
-// what failed. A `path` that is a directory, FIFO or device is refused.
+// what failed. A `path` that is a directory, FIFO or device is refused. Only the
+// directory sync failing after the rename throws not_durable_error instead: the
+// new file is in place.
 void save_calibration(const std::filesystem::path &path, const calibration &cal);
 
 // Reads only a regular file of at most max_calibration_bytes: a FIFO, a device

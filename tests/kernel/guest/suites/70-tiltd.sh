@@ -7,6 +7,8 @@
 # private dbus-daemon. The binaries come from ${TILT_BUILD:-<checkout>/build}.
 # shellcheck source=../lib.sh
 . "$(dirname "$0")/../lib.sh"
+# shellcheck source=../tiltd-lib.sh
+. "$(dirname "$0")/../tiltd-lib.sh"
 # shellcheck disable=SC2034 # CTX is lib.sh's check context
 
 BUILD=${TILT_BUILD:-$TILT_ROOT/build}
@@ -32,45 +34,15 @@ if [ -n "$missing" ]; then
 fi
 ok "tiltd and tiltctl present in $BUILD"
 
-stop_pid() { # stop_pid PID: TERM, then KILL after 10 s; returns its exit status
-	local pid=$1 i
-	[ -n "$pid" ] || return 0
-	kill -TERM "$pid" 2>/dev/null || return 0
-	for ((i = 0; i < 100; i++)); do
-		kill -0 "$pid" 2>/dev/null || break
-		nap 0.1
-	done
-	kill -0 "$pid" 2>/dev/null && kill -KILL "$pid" 2>/dev/null
-	wait "$pid" 2>/dev/null
-}
-
 # The logs live on the guest's tmpfs: keep them with the results.
 cleanup() {
-	local f
 	stop_pid "$TILTD_PID"
 	stop_pid "$IIOD_PID"
 	stop_pid "$DBUS_PID"
 	TILTD_PID="" IIOD_PID="" DBUS_PID=""
-	for f in "$WORK"/*.log; do
-		[ -f "$f" ] && cp "$f" "$TILT_RESULTS/70-tiltd.${f##*/}"
-	done
+	keep_logs 70-tiltd
 }
 trap cleanup EXIT
-
-# Deadline in wall seconds: every poll below runs a program, which costs a
-# sizeable and varying time under software emulation.
-poll() { # poll SECONDS CMD...
-	local end=$((SECONDS + $1))
-	shift
-	while ((SECONDS < end)); do
-		"$@" >/dev/null 2>&1 && return 0
-		nap 0.2
-	done
-	"$@" >/dev/null 2>&1
-}
-
-tctl() { timeout -k 2 20 "$TILTCTL" "$@" --bus-address="$BUS"; }
-prop() { tctl get "$1" 2>/dev/null; }
 
 # Several properties at once into P[name] ("n/a" for NaN).
 declare -A P
@@ -312,7 +284,6 @@ stop_tiltd
 stop_pid "$IIOD_PID"
 IIOD_PID=""
 note "phase took $((SECONDS - t0)) s"
-
 
 # --- the sensor goes away and comes back ---------------------------------------
 

@@ -9,6 +9,8 @@
 # What tiltd did is held to what the emulator recorded, never to the clock.
 # shellcheck source=../lib.sh
 . "$(dirname "$0")/../lib.sh"
+# shellcheck source=../tiltd-lib.sh
+. "$(dirname "$0")/../tiltd-lib.sh"
 # shellcheck disable=SC2034 # CTX is lib.sh's check context
 
 BUILD=${TILT_BUILD:-$TILT_ROOT/build}
@@ -33,43 +35,16 @@ if [ -n "$missing" ]; then
 	exit 0
 fi
 
-stop_pid() { # stop_pid PID: TERM, then KILL after 10 s; returns its exit status
-	local pid=$1 i
-	[ -n "$pid" ] || return 0
-	kill -TERM "$pid" 2>/dev/null || return 0
-	for ((i = 0; i < 100; i++)); do
-		kill -0 "$pid" 2>/dev/null || break
-		nap 0.1
-	done
-	kill -0 "$pid" 2>/dev/null && kill -KILL "$pid" 2>/dev/null
-	wait "$pid" 2>/dev/null
-}
-
 cleanup() {
-	local f
 	stop_pid "$WATCH_PID"
 	stop_pid "$TILTD_PID"
 	stop_pid "$LISTEN_PID"
 	stop_pid "$DBUS_PID"
 	WATCH_PID="" TILTD_PID="" LISTEN_PID="" DBUS_PID=""
-	for f in "$WORK"/*.log; do
-		[ -f "$f" ] && cp "$f" "$TILT_RESULTS/80-faults-e2e.${f##*/}"
-	done
+	keep_logs 80-faults-e2e
 }
 trap cleanup EXIT
 
-poll() { # poll SECONDS CMD...
-	local end=$((SECONDS + $1))
-	shift
-	while ((SECONDS < end)); do
-		"$@" >/dev/null 2>&1 && return 0
-		nap 0.2
-	done
-	"$@" >/dev/null 2>&1
-}
-
-tctl() { timeout -k 2 20 "$TILTCTL" "$@" --bus-address="$BUS"; }
-prop() { tctl get "$1" 2>/dev/null; }
 state_is() { [ "$(prop SensorState)" = "$1" ]; }
 is_number() { [[ $1 =~ ^[-+]?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?$ ]]; }
 pitch_valid() { is_number "$(prop Pitch)"; }

@@ -1,0 +1,40 @@
+# SPDX-License-Identifier: MIT
+# What the suites that run tiltd in the guest share (70-tiltd, 80-faults-e2e):
+# stopping a helper process, polling, and tiltctl on the suite's private bus
+# ($TILTCTL, $BUS). Sourced after lib.sh, not run.
+
+stop_pid() { # stop_pid PID: TERM, then KILL after 10 s; returns its exit status
+	local pid=$1 i
+	[ -n "$pid" ] || return 0
+	kill -TERM "$pid" 2>/dev/null || return 0
+	for ((i = 0; i < 100; i++)); do
+		kill -0 "$pid" 2>/dev/null || break
+		nap 0.1
+	done
+	kill -0 "$pid" 2>/dev/null && kill -KILL "$pid" 2>/dev/null
+	wait "$pid" 2>/dev/null
+}
+
+# Deadline in wall seconds: every poll runs a program, which costs a sizeable
+# and varying time under software emulation.
+poll() { # poll SECONDS CMD...
+	local end=$((SECONDS + $1))
+	shift
+	while ((SECONDS < end)); do
+		"$@" >/dev/null 2>&1 && return 0
+		nap 0.2
+	done
+	"$@" >/dev/null 2>&1
+}
+
+tctl() { timeout -k 2 20 "$TILTCTL" "$@" --bus-address="$BUS"; }
+prop() { tctl get "$1" 2>/dev/null; }
+
+# keep_logs SUITE: the logs of $WORK live on the guest's tmpfs; copy them to the
+# results, where the host keeps them.
+keep_logs() {
+	local f
+	for f in "$WORK"/*.log; do
+		[ -f "$f" ] && cp "$f" "$TILT_RESULTS/$1.${f##*/}"
+	done
+}
