@@ -40,7 +40,7 @@ prop() { "$TILTCTL" get "$1" --bus-address="$ADDR" 2>&1; }
 
 echo "== tiltd under valgrind memcheck (dummy backend, 200 Hz)"
 # 200 Hz: memcheck runs tiltd some 30 times slower; the session stays real time.
-TILTD_WRAP=(valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect,possible
+TILTD_WRAP=(valgrind --tool=memcheck --leak-check=full "--show-leak-kinds=definite,indirect,possible"
 	--errors-for-leak-kinds=definite --error-exitcode=99 --track-origins=yes
 	--log-file="$work/memcheck.log")
 TILTD_START_S=60

@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: MIT
+# shellcheck shell=bash
 # What the suites that run tiltd in the guest share (70-tiltd, 80-faults-e2e):
 # stopping a helper process, polling, and tiltctl on the suite's private bus
 # ($TILTCTL, $BUS). Sourced after lib.sh, not run.
