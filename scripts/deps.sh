@@ -44,7 +44,7 @@ declare -A SETS=(
 	[kernel]="linux-headers-amd64 linux-source sparse dwarves
 		device-tree-compiler dt-schema
 		qemu-system-x86 busybox-static cpio gzip xz-utils kmod
-		libiio-utils iiod gpiod"
+		libiio-utils iiod gpiod udev iio-sensor-proxy"
 	[cross]="crossbuild-essential-arm64 qemu-user-static"
 	[arm64vm]="qemu-system-arm gcc-aarch64-linux-gnu device-tree-compiler debian-archive-keyring"
 	[deb]="dpkg-dev debhelper dh-dkms dkms lintian mmdebstrap linux-headers-amd64"

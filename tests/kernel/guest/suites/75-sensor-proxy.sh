@@ -1,0 +1,152 @@
+#!/bin/bash
+# SPDX-License-Identifier: MIT
+# A client nobody here wrote: Debian's iio-sensor-proxy (3.0) on the driver,
+# finding it the way it finds sensors on a laptop — udevd with the installed
+# rules tags the IIO device (IIO_SENSOR_PROXY_TYPE), the proxy claims it on a
+# system-like bus with its installed policy, and monitor-sensor follows the
+# orientation as the emulated part is turned: normal, left-up, bottom-up,
+# right-up.
+#
+# The proxy reads the part by polling in_accel_*_raw, not through the buffer:
+# iio-sensor-proxy 3.0 looks for a trigger named "accel_3d-dev<N>", the name
+# of the HID sensor hub's trigger, and every other driver (this one names its
+# trigger "<name>-dev<N>" as mainline drivers do) gets its polling fallback
+# and the warning "Could not find trigger name". The suite checks that the
+# fallback is what happened and why (docs/sensor-proxy.md).
+# shellcheck source=../lib.sh
+. "$(dirname "$0")/../lib.sh"
+# shellcheck source=../tiltd-lib.sh
+. "$(dirname "$0")/../tiltd-lib.sh"
+# shellcheck disable=SC2034 # CTX is lib.sh's check context
+
+WORK=/run/tilt-proxy
+PROXY=/usr/sbin/iio-sensor-proxy
+UDEVD=/lib/systemd/systemd-udevd
+DBUS_PID="" UDEVD_PID="" PROXY_PID="" MONITOR_PID=""
+
+missing=""
+for b in "$PROXY" /usr/bin/monitor-sensor "$UDEVD" /usr/bin/udevadm; do
+	[ -x "$b" ] || missing="$missing $b"
+done
+command -v dbus-daemon >/dev/null || missing="$missing dbus-daemon"
+if [ -n "$missing" ]; then
+	not_ok "iio-sensor-proxy" "missing:$missing (scripts/deps.sh kernel installs iio-sensor-proxy)"
+	exit 0
+fi
+
+cleanup() {
+	stop_pid "$MONITOR_PID"
+	stop_pid "$PROXY_PID"
+	stop_pid "$UDEVD_PID"
+	stop_pid "$DBUS_PID"
+	MONITOR_PID="" PROXY_PID="" UDEVD_PID="" DBUS_PID=""
+	keep_logs 75-sensor-proxy
+}
+trap cleanup EXIT
+
+mkdir -p "$WORK"
+check "driver loads" load_driver
+check "emulator loads" load_emul
+emul_defaults
+attach 1501 || { not_ok "probe" "no adxc1501 after attach"; exit 0; }
+dev=$(iio_dev adxc1501)
+n=${dev##*iio:device}
+check_eq "the driver's trigger is named as mainline drivers name theirs" "adxc1501-dev$n" \
+	"$(cat "$dev/trigger/current_trigger" 2>/dev/null)"
+
+# udevd with the installed rules, events of the iio subsystem only. The guest
+# runs chrooted into the host's root, which systemd's tools refuse to act in
+# unless told.
+export SYSTEMD_IGNORE_CHROOT=1
+"$UDEVD" --debug >"$WORK/udevd.log" 2>&1 &
+UDEVD_PID=$!
+# A uevent sent before udevd listens is lost: trigger once it answers a ping
+# (its rules and hwdb are read over 9p, slow under emulation).
+if ! poll 120 udevadm control --ping; then
+	not_ok "udevd starts" "$(tail -n 3 "$WORK/udevd.log" | tr '\n' ' ')"
+	exit 0
+fi
+ok "udevd runs with the installed rules"
+udevadm trigger --subsystem-match=iio --action=add
+udevadm settle --timeout=120
+type=$(udevadm info --query=property --path="$dev" | sed -n 's/^IIO_SENSOR_PROXY_TYPE=//p')
+check_eq "udev tags the part for iio-sensor-proxy (80-iio-sensor-proxy.rules)" \
+	"iio-poll-accel iio-buffer-accel" "$type"
+
+# A bus configured like the system bus, with the proxy's installed policy.
+BUS=unix:path=$WORK/system_bus_socket
+cat >"$WORK/bus.conf" <<CONF
+<!DOCTYPE busconfig PUBLIC "-//freedesktop//DTD D-Bus Bus Configuration 1.0//EN"
+ "http://www.freedesktop.org/standards/dbus/1.0/busconfig.dtd">
+<busconfig>
+  <type>system</type>
+  <listen>$BUS</listen>
+  <auth>EXTERNAL</auth>
+  <policy context="default">
+    <allow user="*"/>
+    <deny own="*"/>
+    <deny send_type="method_call"/>
+    <allow send_type="signal"/>
+    <allow send_requested_reply="true" send_type="method_return"/>
+    <allow send_requested_reply="true" send_type="error"/>
+    <allow receive_type="method_call"/>
+    <allow receive_type="method_return"/>
+    <allow receive_type="error"/>
+    <allow receive_type="signal"/>
+    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus"/>
+    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus.Introspectable"/>
+    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus.Properties"/>
+  </policy>
+  <include>/etc/dbus-1/system.d/net.hadess.SensorProxy.conf</include>
+</busconfig>
+CONF
+dbus-daemon --config-file="$WORK/bus.conf" --nofork --nopidfile >"$WORK/dbus.log" 2>&1 &
+DBUS_PID=$!
+poll 10 test -S "$WORK/system_bus_socket" || { not_ok "system-like bus" "$(tail -n 2 "$WORK/dbus.log")"; exit 0; }
+export DBUS_SYSTEM_BUS_ADDRESS=$BUS
+
+# The part held upright (y down, as a screen in portrait) before anyone looks.
+emul_set accel_x 0
+emul_set accel_y -16384
+emul_set accel_z 0
+G_MESSAGES_DEBUG=all "$PROXY" --verbose >"$WORK/proxy.log" 2>&1 &
+PROXY_PID=$!
+monitor-sensor >"$WORK/monitor.log" 2>&1 &
+MONITOR_PID=$!
+if poll 60 grep -q '=== Has accelerometer' "$WORK/monitor.log"; then
+	ok "monitor-sensor: iio-sensor-proxy has an accelerometer"
+else
+	not_ok "monitor-sensor: iio-sensor-proxy has an accelerometer" \
+		"$(tail -n 3 "$WORK/monitor.log" | tr '\n' ' ') proxy: $(tail -n 3 "$WORK/proxy.log" | tr '\n' ' ')"
+	exit 0
+fi
+
+last_orientation() {
+	sed -n 's/.*orientation changed: //p; s/.*Has accelerometer (orientation: \(.*\)).*/\1/p' \
+		"$WORK/monitor.log" | tail -n 1
+}
+orientation_is() { [ "$(last_orientation)" = "$1" ]; }
+
+# Turned through the four screen orientations (the part's mount matrix is the
+# identity): the gravity vector in LSB, 16384 per g.
+for step in "normal 0 -16384 0" "left-up 16384 0 0" "bottom-up 0 16384 0" "right-up -16384 0 0"; do
+	read -r want x y z <<<"$step"
+	emul_set accel_x "$x"
+	emul_set accel_y "$y"
+	emul_set accel_z "$z"
+	if poll 30 orientation_is "$want"; then
+		ok "monitor-sensor reports $want for gravity ($x, $y, $z)"
+	else
+		not_ok "monitor-sensor reports $want for gravity ($x, $y, $z)" "last: '$(last_orientation)'"
+	fi
+done
+
+# Which path the proxy took, and why.
+if grep -q "Found IIO poll accelerometer at $(readlink -f "$dev")" "$WORK/proxy.log" &&
+	grep -q "Could not find trigger name associated with" "$WORK/proxy.log"; then
+	ok "iio-sensor-proxy polls the part: its buffered driver wants a trigger named accel_3d-dev$n"
+else
+	not_ok "iio-sensor-proxy's path" "$(grep -m 3 -E 'Found|trigger' "$WORK/proxy.log" | tr '\n' ' ')"
+fi
+check "iio-sensor-proxy reads the emulator's values through the driver" \
+	grep -q "Accel read from IIO on 'adxc1501': -16384, 0, 0" "$WORK/proxy.log"
