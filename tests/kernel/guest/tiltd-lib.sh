@@ -29,6 +29,14 @@ poll() { # poll SECONDS CMD...
 }
 
 tctl() { timeout -k 2 20 "$TILTCTL" "$@" --bus-address="$BUS"; }
+
+# A `tiltctl watch` started in the background sees only what tiltd signals after
+# its match rule is on the bus; a starved guest may take seconds to get there.
+# The bus says when (dbus-daemon's Debug.Stats, on the suites' session-type bus).
+watch_subscribed() {
+	busctl --address="$BUS" call org.freedesktop.DBus /org/freedesktop/DBus \
+		org.freedesktop.DBus.Debug.Stats GetAllMatchRules 2>/dev/null | grep -q PropertiesChanged
+}
 prop() { tctl get "$1" 2>/dev/null; }
 
 # keep_logs SUITE: the logs of $WORK live on the guest's tmpfs; copy them to the

@@ -212,7 +212,7 @@ if poll 10 alarm_is 1; then ok "alarm on at 10° (beyond 5°)"; else not_ok "ala
 # change of attitude, which must be signalled.
 "$TILTCTL" watch --count 2 --timeout 30 --bus-address="$BUS" >"$WORK/watch.out" 2>&1 &
 watch_pid=$!
-nap 1
+poll 60 watch_subscribed || note "tiltctl watch not subscribed after 60 s"
 # Inside the hysteresis band the alarm holds; below angle − hysteresis it drops.
 emul_attitude 4.5 0
 check_attitude 4.5 0

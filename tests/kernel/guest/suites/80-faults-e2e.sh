@@ -114,7 +114,7 @@ poll 10 grep -q 'WATCHDOG=1' "$WORK/notify.log"
 check "tiltd pings the watchdog while samples flow (WATCHDOG=1 on NOTIFY_SOCKET)" \
 	grep -q 'WATCHDOG=1' "$WORK/notify.log"
 check "tiltd says READY=1 on NOTIFY_SOCKET" grep -q 'READY=1' "$WORK/notify.log"
-nap 2 # the watch is subscribed
+poll 60 watch_subscribed || note "tiltctl watch not subscribed after 60 s"
 
 # --- a CRC storm -----------------------------------------------------------------
 
