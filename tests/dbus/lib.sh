@@ -2,6 +2,9 @@
 # Helpers of tests/dbus/run.sh: counting results, the private bus, tiltd's
 # lifecycle and one-line property reads. Sourced, not run.
 
+# shellcheck source=tests/lib/system-bus.sh
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/system-bus.sh"
+
 passed=0
 failed=0
 skipped=0
@@ -54,31 +57,7 @@ as_nobody() { setpriv --reuid=nobody --regid=nogroup --clear-groups -- "$@"; }
 # project's policy, exactly as installed.
 start_bus() {
 	ADDR="unix:path=$work/bus"
-	cat >"$work/bus.conf" <<CONF
-<!DOCTYPE busconfig PUBLIC "-//freedesktop//DTD D-Bus Bus Configuration 1.0//EN"
- "http://www.freedesktop.org/standards/dbus/1.0/busconfig.dtd">
-<busconfig>
-  <type>system</type>
-  <listen>$ADDR</listen>
-  <auth>EXTERNAL</auth>
-  <policy context="default">
-    <allow user="*"/>
-    <deny own="*"/>
-    <deny send_type="method_call"/>
-    <allow send_type="signal"/>
-    <allow send_requested_reply="true" send_type="method_return"/>
-    <allow send_requested_reply="true" send_type="error"/>
-    <allow receive_type="method_call"/>
-    <allow receive_type="method_return"/>
-    <allow receive_type="error"/>
-    <allow receive_type="signal"/>
-    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus"/>
-    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus.Introspectable"/>
-    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus.Properties"/>
-  </policy>
-  <include>$src/systemd/org.tiltd.Tilt1.conf</include>
-</busconfig>
-CONF
+	system_bus_conf "$ADDR" "$src/systemd/org.tiltd.Tilt1.conf" >"$work/bus.conf"
 	dbus-daemon --config-file="$work/bus.conf" --nofork --nopidfile >"$work/dbus.log" 2>&1 &
 	BUS_PID=$!
 	local i

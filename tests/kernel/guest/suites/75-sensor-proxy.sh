@@ -17,6 +17,8 @@
 . "$(dirname "$0")/../lib.sh"
 # shellcheck source=../tiltd-lib.sh
 . "$(dirname "$0")/../tiltd-lib.sh"
+# shellcheck source=../../../lib/system-bus.sh
+. "$(dirname "$0")/../../../lib/system-bus.sh"
 # shellcheck disable=SC2034 # CTX is lib.sh's check context
 
 WORK=/run/tilt-proxy
@@ -75,31 +77,7 @@ check_eq "udev tags the part for iio-sensor-proxy (80-iio-sensor-proxy.rules)" \
 
 # A bus configured like the system bus, with the proxy's installed policy.
 BUS=unix:path=$WORK/system_bus_socket
-cat >"$WORK/bus.conf" <<CONF
-<!DOCTYPE busconfig PUBLIC "-//freedesktop//DTD D-Bus Bus Configuration 1.0//EN"
- "http://www.freedesktop.org/standards/dbus/1.0/busconfig.dtd">
-<busconfig>
-  <type>system</type>
-  <listen>$BUS</listen>
-  <auth>EXTERNAL</auth>
-  <policy context="default">
-    <allow user="*"/>
-    <deny own="*"/>
-    <deny send_type="method_call"/>
-    <allow send_type="signal"/>
-    <allow send_requested_reply="true" send_type="method_return"/>
-    <allow send_requested_reply="true" send_type="error"/>
-    <allow receive_type="method_call"/>
-    <allow receive_type="method_return"/>
-    <allow receive_type="error"/>
-    <allow receive_type="signal"/>
-    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus"/>
-    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus.Introspectable"/>
-    <allow send_destination="org.freedesktop.DBus" send_interface="org.freedesktop.DBus.Properties"/>
-  </policy>
-  <include>/etc/dbus-1/system.d/net.hadess.SensorProxy.conf</include>
-</busconfig>
-CONF
+system_bus_conf "$BUS" /etc/dbus-1/system.d/net.hadess.SensorProxy.conf >"$WORK/bus.conf"
 dbus-daemon --config-file="$WORK/bus.conf" --nofork --nopidfile >"$WORK/dbus.log" 2>&1 &
 DBUS_PID=$!
 poll 10 test -S "$WORK/system_bus_socket" || { not_ok "system-like bus" "$(tail -n 2 "$WORK/dbus.log")"; exit 0; }
