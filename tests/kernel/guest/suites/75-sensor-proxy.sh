@@ -17,14 +17,15 @@
 . "$(dirname "$0")/../lib.sh"
 # shellcheck source=../tiltd-lib.sh
 . "$(dirname "$0")/../tiltd-lib.sh"
+# shellcheck source=../udevd-lib.sh
+. "$(dirname "$0")/../udevd-lib.sh"
 # shellcheck source=../../../lib/system-bus.sh
 . "$(dirname "$0")/../../../lib/system-bus.sh"
 # shellcheck disable=SC2034 # CTX is lib.sh's check context
 
 WORK=/run/tilt-proxy
 PROXY=/usr/sbin/iio-sensor-proxy
-UDEVD=/lib/systemd/systemd-udevd
-DBUS_PID="" UDEVD_PID="" PROXY_PID="" MONITOR_PID=""
+DBUS_PID="" PROXY_PID="" MONITOR_PID=""
 
 missing=""
 for b in "$PROXY" /usr/bin/monitor-sensor "$UDEVD" /usr/bin/udevadm; do
@@ -39,9 +40,9 @@ fi
 cleanup() {
 	stop_pid "$MONITOR_PID"
 	stop_pid "$PROXY_PID"
-	stop_pid "$UDEVD_PID"
+	udevd_stop
 	stop_pid "$DBUS_PID"
-	MONITOR_PID="" PROXY_PID="" UDEVD_PID="" DBUS_PID=""
+	MONITOR_PID="" PROXY_PID="" DBUS_PID=""
 	keep_logs 75-sensor-proxy
 }
 trap cleanup EXIT
@@ -56,21 +57,13 @@ n=${dev##*iio:device}
 check_eq "the driver's trigger is named as mainline drivers name theirs" "adxc1501-dev$n" \
 	"$(cat "$dev/trigger/current_trigger" 2>/dev/null)"
 
-# udevd with the installed rules, events of the iio subsystem only. The guest
-# runs chrooted into the host's root, which systemd's tools refuse to act in
-# unless told.
-export SYSTEMD_IGNORE_CHROOT=1
-"$UDEVD" --debug >"$WORK/udevd.log" 2>&1 &
-UDEVD_PID=$!
-# A uevent sent before udevd listens is lost: trigger once it answers a ping
-# (its rules and hwdb are read over 9p, slow under emulation).
-if ! poll 120 udevadm control --ping; then
+# udevd with the installed rules, events of the iio subsystem only.
+if ! udevd_start "$WORK/udevd.log"; then
 	not_ok "udevd starts" "$(tail -n 3 "$WORK/udevd.log" | tr '\n' ' ')"
 	exit 0
 fi
 ok "udevd runs with the installed rules"
-udevadm trigger --subsystem-match=iio --action=add
-udevadm settle --timeout=120
+udevd_trigger iio
 type=$(udevadm info --query=property --path="$dev" | sed -n 's/^IIO_SENSOR_PROXY_TYPE=//p')
 check_eq "udev tags the part for iio-sensor-proxy (80-iio-sensor-proxy.rules)" \
 	"iio-poll-accel iio-buffer-accel" "$type"
