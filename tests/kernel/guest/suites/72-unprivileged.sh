@@ -124,30 +124,37 @@ has_word() { # has_word LIST WORD...: every WORD is a word of LIST
 		[[ $l == *" $w "* ]] || return 1
 	done
 }
-udev_prop() { # udev_prop SYSFS_PATH NAME
-	udevadm info --query=property --path="$1" | sed -n "s/^$2=//p"
+# A udev property from `udevadm info` output.
+udev_prop() { # udev_prop INFO NAME
+	[[ $'\n'$1$'\n' =~ $'\n'$2=([^$'\n']*)$'\n' ]] && echo "${BASH_REMATCH[1]}"
 }
-check_eq "the part is a tiltd sensor (TILTD_SENSOR)" 1 "$(udev_prop "$dev" TILTD_SENSOR)"
-check "the part wants tiltd.service (SYSTEMD_WANTS)" has_word "$(udev_prop "$dev" SYSTEMD_WANTS)" tiltd.service
+info=$(udevadm info --query=property --path="$dev")
+check_eq "the part is a tiltd sensor (TILTD_SENSOR)" 1 "$(udev_prop "$info" TILTD_SENSOR)"
+check "the part wants tiltd.service (SYSTEMD_WANTS)" has_word "$(udev_prop "$info" SYSTEMD_WANTS)" tiltd.service
 check_eq "the emulator's $chip is the alarm chip (TILTD_GPIO, by its parent)" 1 \
-	"$(udev_prop "/sys/bus/gpio/devices/$chip" TILTD_GPIO)"
+	"$(udev_prop "$(udevadm info --query=property --path="/sys/bus/gpio/devices/$chip")" TILTD_GPIO)"
 others=0
 for c in /sys/bus/gpio/devices/gpiochip*; do
 	[ "${c##*/}" = "$chip" ] && continue
-	[ -n "$(udev_prop "$c" TILTD_GPIO)" ] && not_ok "no other gpiochip flagged" "${c##*/} has TILTD_GPIO"
+	[ -n "$(udev_prop "$(udevadm info --query=property --path="$c")" TILTD_GPIO)" ] &&
+		not_ok "no other gpiochip flagged" "${c##*/} has TILTD_GPIO"
 	others=$((others + 1))
 done
 note "$others other gpiochip(s) on the gpio bus"
 check_eq "the installed helper prints the chip's label" adxc150x-emul "$("$U/tiltd-gpiochip-label" "$chip")"
 
-check_eq "$node: group tiltd, 0660" "tiltd 660" "$(stat -c '%G %a' "$node")"
-check_eq "/dev/$chip: group tiltd, 0660" "tiltd 660" "$(stat -c '%G %a' "/dev/$chip")"
-for f in buffer/enable buffer/length scan_elements/in_accel_x_en trigger/current_trigger \
-	sampling_frequency; do
-	check_eq "$f: group tiltd, group-writable (tiltd-sysfs-access)" "tiltd 664" \
-		"$(stat -c '%G %a' "$dev/$f")"
+# Group and mode of the nodes and attributes, in one stat.
+ATTRS=(buffer/enable buffer/length scan_elements/in_accel_x_en trigger/current_trigger sampling_frequency)
+declare -A GM
+while read -r n g m; do
+	GM[$n]="$g $m"
+done < <(cd "$dev" && stat -c '%n %G %a' "$node" "/dev/$chip" "${ATTRS[@]}" in_accel_x_calibbias)
+check_eq "$node: group tiltd, 0660" "tiltd 660" "${GM[$node]:-}"
+check_eq "/dev/$chip: group tiltd, 0660" "tiltd 660" "${GM[/dev/$chip]:-}"
+for f in "${ATTRS[@]}"; do
+	check_eq "$f: group tiltd, group-writable (tiltd-sysfs-access)" "tiltd 664" "${GM[$f]:-}"
 done
-check_eq "in_accel_x_calibbias stays root's" "root 644" "$(stat -c '%G %a' "$dev/in_accel_x_calibbias")"
+check_eq "in_accel_x_calibbias stays root's" "root 644" "${GM[in_accel_x_calibbias]:-}"
 
 # --- tiltd as user tiltd, no capabilities ----------------------------------------------
 
