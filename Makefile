@@ -3,16 +3,18 @@
 #
 #   make deps         install every Debian package any target needs (idempotent)
 #   make              build userspace into build/bin/ (and the driver, where kernel headers are installed)
-#   make test         unit, D-Bus, reliability, tilt-mqtt, report, fuzz (bounded), driver lint,
-#                     driver in QEMU (6.1, 6.12)
+#   make test         unit, D-Bus, sanitizers, reliability, tilt-mqtt, report, fuzz (bounded),
+#                     driver lint, driver in QEMU (6.1, 6.12)
 #   make lint-driver  checkpatch --strict, W=1, sparse on 6.1 and 6.12; dt-schema checks
 #   make test-unit    GoogleTest suites and the CLI cases through CTest
 #   make test-dbus    tiltd on a private bus, real clients, the system integration files
 #   make test-mqtt    tilt-mqtt through a real mosquitto (plain, TLS), tiltd on a private bus
 #   make test-kernel  the driver's tests inside real kernels under QEMU
 #   make test-kernel-arm64 the driver on arm64 (6.1) under QEMU, probed from a device tree
+#   make test-kernel-debug the guest suites on a 6.1 built with KASAN, lockdep, kmemleak,
+#                     DEBUG_OBJECTS (built once per machine, cached); not in make test
 #   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); make test: TEST_FUZZ_SECONDS
-#   make test-sanitize unit + D-Bus tests under ASan+UBSan; tiltd under valgrind; not in make test yet
+#   make test-sanitize unit + D-Bus tests under ASan+UBSan (build-asan/); tiltd under valgrind
 #   make test-reliability kill -9 inside every atomic write (1000x), full and read-only state dirs
 #   make test-report  tiltctl report rendered in headless Chromium, its plots checked
 #   make demo         the main job, on the simulated sensor
@@ -40,7 +42,7 @@ ASAN_BUILD   ?= build-asan
 ARCH ?= $(shell dpkg --print-architecture 2>/dev/null)
 DEB_OUT ?= build-deb$(if $(filter-out $(shell dpkg --print-architecture 2>/dev/null),$(ARCH)),-$(ARCH))
 
-.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 \
+.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 test-kernel-debug \
         lint-driver demo bench install clean fuzz test-sanitize test-mqtt test-reliability test-report deb test-deb
 
 # The driver is built too when this machine already has kernel headers;
@@ -69,13 +71,14 @@ driver:
 
 # The package sets of the stages below, in one apt run; not `all`: make test
 # installs nothing it does not use (no cross toolchain, no packaging tools).
-TEST_SETS = userspace dbus mqtt report fuzz kernel
+TEST_SETS = userspace dbus sanitize mqtt report fuzz kernel
 
 test:
 	@bash scripts/deps.sh $(TEST_SETS)
 	@start=$$(date +%s); \
 	$(MAKE) --no-print-directory test-unit && \
 	$(MAKE) --no-print-directory test-dbus && \
+	$(MAKE) --no-print-directory test-sanitize && \
 	$(MAKE) --no-print-directory test-reliability && \
 	$(MAKE) --no-print-directory test-mqtt && \
 	$(MAKE) --no-print-directory test-report && \
@@ -131,6 +134,15 @@ test-kernel: userspace
 test-kernel-arm64:
 	@bash scripts/deps.sh kernel arm64vm
 	bash tests/kernel/arm64/run.sh
+
+# Every guest suite on Debian's 6.1 source built with KASAN, lockdep, kmemleak
+# and DEBUG_OBJECTS (scripts/debug-kernel.sh, tests/kernel/debug/*.config),
+# built once per machine; any report of those fails. Slow: the bounds are wider.
+# Not in make test yet.
+test-kernel-debug: userspace
+	@bash scripts/deps.sh kernel debugkernel
+	TILT_KERNELS=debug TILT_VM_TIMEOUT=$${TILT_VM_TIMEOUT:-14400} \
+		TILT_SUITE_TIMEOUT=$${TILT_SUITE_TIMEOUT:-3600} bash tests/kernel/vm/run.sh
 
 # checkpatch --strict, W=1 and sparse against 6.1 and 6.12; the DT binding and overlay.
 lint-driver:

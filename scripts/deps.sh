@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # Install the Debian 12 packages a make target needs, and only those.
 #
-#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, mqtt, bench, fuzz, sanitize, report, kernel, arm64vm, deb, cross, all
+#   scripts/deps.sh [SET...]    SET: userspace (default), dbus, mqtt, bench, fuzz, sanitize, report, kernel, debugkernel, arm64vm, deb, cross, all
 #
 #   userspace  build libtilt, tiltd, tiltctl; run the unit tests and make demo
 #   dbus       the D-Bus integration tests (make test-dbus)
@@ -15,6 +15,8 @@
 #              reads its screenshot
 #   kernel     the driver: build, lint and the tests inside QEMU (make driver,
 #              make lint-driver, make test-kernel)
+#   debugkernel make test-kernel-debug (with kernel): what building a kernel
+#              from linux-source needs beyond the kernel set (scripts/debug-kernel.sh)
 #   cross      make cross, make test-cross: the arm64 cross compilers and
 #              qemu-user (the arm64 libraries are unpacked into a sysroot by
 #              scripts/cross.sh, never installed)
@@ -45,6 +47,7 @@ declare -A SETS=(
 		device-tree-compiler dt-schema
 		qemu-system-x86 busybox-static cpio gzip xz-utils kmod
 		libiio-utils iiod gpiod udev iio-sensor-proxy"
+	[debugkernel]="flex bison bc libelf-dev"
 	[cross]="crossbuild-essential-arm64 qemu-user-static"
 	[arm64vm]="qemu-system-arm gcc-aarch64-linux-gnu device-tree-compiler debian-archive-keyring"
 	[deb]="dpkg-dev debhelper dh-dkms dkms lintian mmdebstrap linux-headers-amd64"
@@ -52,11 +55,11 @@ declare -A SETS=(
 
 want=("$@")
 [ ${#want[@]} -gt 0 ] || want=(userspace)
-[ "${want[0]}" = all ] && want=(userspace dbus mqtt bench fuzz sanitize report kernel cross arm64vm deb)
+[ "${want[0]}" = all ] && want=(userspace dbus mqtt bench fuzz sanitize report kernel debugkernel cross arm64vm deb)
 
 PKGS=()
 for set in "${want[@]}"; do
-	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus mqtt bench fuzz sanitize report kernel arm64vm deb cross all)" >&2; exit 2; }
+	[ -n "${SETS[$set]+x}" ] || { echo "deps: unknown set '$set' (userspace dbus mqtt bench fuzz sanitize report kernel debugkernel arm64vm deb cross all)" >&2; exit 2; }
 	# shellcheck disable=SC2206 # the sets are word lists
 	PKGS+=(${SETS[$set]})
 done

@@ -9,7 +9,13 @@
 # time per dir), TILT_KERNELS="61 612" (which to run), TILT_VM_TIMEOUT (s per
 # boot, default 2400: a bound against a hung guest, not a speed target),
 # TILT_VM_PARALLEL=0 (boot one after the other), TILT_GUEST_SUITES (glob of
-# suite names to run, default all).
+# suite names to run, default all), TILT_SUITE_TIMEOUT (s per guest suite,
+# default 1200).
+#
+# TILT_KERNELS=debug (make test-kernel-debug): the kernel of
+# scripts/debug-kernel.sh instead, 6.1 with KASAN, lockdep, kmemleak and the
+# object debugging (tests/kernel/debug/*.config), built once per machine; the
+# judge also fails on the reports of those (BAD_LOG_DEBUG).
 #
 # The kernels boot in parallel by default. Nothing the guests assert depends on
 # how much CPU they get (the capture checks judge the driver against the
@@ -48,8 +54,16 @@ if ! flock -n 8; then
 	flock 8
 fi
 
-KV=$(bash "$ROOT/scripts/kernels.sh" headers images) || die "scripts/kernels.sh failed"
-eval "$KV"
+if [ "$KERNELS" != debug ]; then
+	KV=$(bash "$ROOT/scripts/kernels.sh" headers images) || die "scripts/kernels.sh failed"
+	eval "$KV"
+fi
+case " $KERNELS " in
+*" debug "*)
+	KV=$(bash "$ROOT/scripts/debug-kernel.sh") || die "scripts/debug-kernel.sh failed"
+	eval "$KV"
+	;;
+esac
 
 # Sources are copied per kernel, so the two Kbuild runs never share objects.
 # Output: make's log; returns make's status.
@@ -100,9 +114,9 @@ initramfs_modules() { # initramfs_modules <imagebase> <kver> <dir>
 # Prepare everything one kernel's boot needs under $OUT_BASE/<kver>.
 prepare() { # prepare <tag>
 	local tag=$1
-	local kver_var=KVER_$tag moddir_var=MODDIR_$tag
+	local kver_var=KVER_$tag moddir_var=MODDIR_$tag kdir_var=KDIR_$tag
 	local kver=${!kver_var} moddir=${!moddir_var}
-	local out=$OUT_BASE/$kver kdir=/lib/modules/$kver/build
+	local out=$OUT_BASE/$kver kdir=${!kdir_var:-/lib/modules/$kver/build}
 	local base=${moddir%/lib/modules/*}
 	mkdir -p "$out"
 	rm -rf "$out/results" "$out/initramfs"
@@ -129,6 +143,8 @@ prepare() { # prepare <tag>
 		echo "TILT_RESULTS='$out/results'"
 		echo "TILT_GUEST_SUITES='${TILT_GUEST_SUITES:-*}'"
 		echo "TILT_BUILD='${TILT_BUILD:-$ROOT/build}'"
+		# Only when set: the guest's per-suite bound (run-guest.sh, 1200 s).
+		[ -z "${TILT_SUITE_TIMEOUT:-}" ] || echo "TILT_SUITE_TIMEOUT='$TILT_SUITE_TIMEOUT'"
 		# merge_console below reads results from the serial console
 		echo "TILT_CONSOLE_RESULTS=1"
 	} >"$ir/tilt.env"
@@ -184,6 +200,10 @@ merge_console() { # merge_console <tag>
 
 # Kernel log lines that mean the kernel itself went wrong.
 BAD_LOG='WARNING:|BUG:|Oops|possible circular locking|possible recursive locking|INFO: task|general protection fault|Call Trace|Kernel panic|UBSAN:|kernel BUG|refcount_t:|list_add corruption|list_del corruption|scheduling while atomic|sleeping function called from invalid context'
+# The debug kernel's own reports, beyond what BAD_LOG catches already (KASAN's
+# "BUG: KASAN:", lockdep's "WARNING: ..." headers, DEBUG_OBJECTS' warnings):
+# run-guest.sh copies a kmemleak report into the kernel log.
+BAD_LOG_DEBUG='KASAN|inconsistent lock state|possible circular locking|lockdep is turned off|unreferenced object|ODEBUG:|suspicious RCU usage|bad unlock balance|held lock freed|lock held when returning'
 
 TOTAL_PASS=0
 TOTAL_FAIL=0
@@ -221,10 +241,11 @@ judge() { # judge <tag>
 		[ "$pass" -gt 0 ] || reasons+=("no guest check passed")
 	fi
 	[ -s "$res/dmesg.txt" ] || reasons+=("no kernel log from the guest")
-	local bad
+	local bad bad_log=$BAD_LOG
+	[ "$tag" != debug ] || bad_log="$BAD_LOG|$BAD_LOG_DEBUG"
 	# Only kernel lines: the console also carries the guest's own output.
 	bad=$(cat "$res/dmesg.txt" "$out/console.log" 2>/dev/null | tr -d '\r' |
-		grep -aE '^\[ *[0-9]+\.[0-9]+\]' | grep -aE "$BAD_LOG" | sort -u)
+		grep -aE '^\[ *[0-9]+\.[0-9]+\]' | grep -aE "$bad_log" | sort -u)
 	if [ -n "$bad" ]; then
 		reasons+=("kernel log reports problems")
 		say "[$kver] offending kernel log lines:"
@@ -263,7 +284,7 @@ read -r LOAD0 _ </proc/loadavg
 
 for tag in $KERNELS; do
 	kv=KVER_$tag
-	[ -n "${!kv:-}" ] || die "unknown kernel tag '$tag' (61, 612)"
+	[ -n "${!kv:-}" ] || die "unknown kernel tag '$tag' (61, 612, debug)"
 	say "preparing ${!kv}"
 	prepare "$tag"
 done
