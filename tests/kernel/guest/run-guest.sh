@@ -35,6 +35,39 @@ if mod_loaded configfs && ! mountpoint -q /sys/kernel/config; then
 	check "mount configfs" mount -t configfs configfs /sys/kernel/config
 fi
 
+# The debug kernel (make test-kernel-debug) has kmemleak, without automatic
+# scans: forget what the boot left, so that the reports name what the suites
+# leaked. kmemleak_check scans, saves the report in results/kmemleak.txt,
+# copies it into the kernel log (the host's judge reads it there too) and
+# clears it, so a later check reports only newer leaks.
+KMEMLEAK=/sys/kernel/debug/kmemleak
+if [ -e "$KMEMLEAK" ]; then
+	echo scan >"$KMEMLEAK"
+	echo clear >"$KMEMLEAK"
+fi
+kmemleak_check() { # kmemleak_check WHEN
+	[ -e "$KMEMLEAK" ] || return 0
+	local f=$TILT_RESULTS/kmemleak.txt n line
+	# A leak is an object no scan found a reference to, older than 5 s.
+	echo scan >"$KMEMLEAK"
+	sleep 6
+	echo scan >"$KMEMLEAK"
+	{
+		echo "# kmemleak $1"
+		cat "$KMEMLEAK"
+	} >>"$f"
+	n=$(grep -c '^unreferenced object' "$KMEMLEAK")
+	if [ "$n" -eq 0 ]; then
+		ok "kmemleak $1: no unreferenced object"
+	else
+		not_ok "kmemleak $1: no unreferenced object" "$n reported (results/kmemleak.txt)"
+		while IFS= read -r line; do
+			echo "tilt kmemleak: $line" >/dev/kmsg
+		done <"$KMEMLEAK"
+	fi
+	echo clear >"$KMEMLEAK"
+}
+
 start=$(date +%s)
 # TILT_EXTRA_SUITES: a directory of suites of one harness only (arm64's
 # device-tree checks), run after these.
@@ -43,6 +76,8 @@ for s in "$HERE"/suites/*.sh ${TILT_EXTRA_SUITES:+"$TILT_EXTRA_SUITES"/*.sh}; do
 	# shellcheck disable=SC2053 # a glob on purpose
 	[[ $name == ${TILT_GUEST_SUITES:-*} ]] || continue
 	t0=$(date +%s)
+	# 90-suspend ends the guest (it reports on the console): check before it.
+	[ "$name" != 90-suspend ] || { SUITE=run-guest kmemleak_check "before $name"; }
 	# The host prints these lines as progress while the guest runs.
 	SUITE=$name note "start"
 	SUITE=$name timeout -k 5 "$SUITE_TIMEOUT" bash "$s"
@@ -53,6 +88,7 @@ for s in "$HERE"/suites/*.sh ${TILT_EXTRA_SUITES:+"$TILT_EXTRA_SUITES"/*.sh}; do
 done
 SUITE=run-guest
 note "suites took $(($(date +%s) - start)) s"
+kmemleak_check "after the suites"
 
 dmesg >"$TILT_RESULTS/dmesg.txt"
 pass=$(grep -c '^ok ' "$RESULT")

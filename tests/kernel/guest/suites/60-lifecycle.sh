@@ -18,7 +18,17 @@ drv=/sys/bus/spi/drivers/adxc1500
 check "bound to $drv" test -e "$drv/$spi"
 
 meminfo() { local v; v=$(kv_get /proc/meminfo "$1:"); echo "${v% kB}"; }
-settle() { echo 3 >/proc/sys/vm/drop_caches; nap 0.5; }
+# On the debug kernel (make test-kernel-debug: kmemleak, and KASAN, whose
+# quarantine holds freed objects in their slabs until the cache is shrunk)
+# every cache is shrunk first, so Slab counts live objects there too.
+settle() {
+	local f
+	if [ -e /sys/kernel/debug/kmemleak ]; then
+		for f in /sys/kernel/slab/*/shrink; do echo 1 >"$f"; done 2>/dev/null
+	fi
+	echo 3 >/proc/sys/vm/drop_caches
+	nap 0.5
+}
 slab0=$(settle; meminfo Slab)
 ref_iio0=$(mod_refcnt industrialio)
 ref_drv0=$(mod_refcnt adxc1500)

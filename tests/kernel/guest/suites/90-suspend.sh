@@ -164,6 +164,21 @@ for c in samples buffer_overflows crc_errors sv_errors status_errors spi_errors;
 done
 eq "every burst the chip sent was pushed or counted by the driver" "$n_all" $((sum1 - SUM0))
 note "bursts $n_all in the session, $n_after after the resume; counters after: $(while read -r k v; do printf '%s=%s ' "$k" "$v"; done <"$DBG/error_counters")"
+# The debug kernel's kmemleak (run-guest.sh checked and cleared it before
+# this suite): what the suspend and resume paths leaked, into the kernel log.
+KL=/sys/kernel/debug/kmemleak
+if [ -e "$KL" ]; then
+	echo scan >"$KL"
+	$BB sleep 6
+	echo scan >"$KL"
+	n=$($BB grep -c '^unreferenced object' "$KL")
+	if [ "$n" -eq 0 ]; then
+		ok "kmemleak after the resume: no unreferenced object"
+	else
+		not_ok "kmemleak after the resume: no unreferenced object" "$n reported (kernel log)"
+		while IFS= read -r l; do echo "tilt kmemleak: $l" >/dev/kmsg; done <"$KL"
+	fi
+fi
 note "took $(($(uptime_s) - t0)) s from the console"
 R dmesg-begin
 $BB dmesg | while IFS= read -r l; do R "$l"; done
