@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace tilt_config {
 
@@ -27,5 +29,27 @@ std::optional<double> parse_double(const std::string &s);
 std::optional<unsigned long> parse_unsigned(const std::string &s);
 // A number as a message quotes it (the shortest of ostream's default form).
 std::string number(double v);
+
+// A file's table of keys: each Key has `const char *section, *name`.
+// The entry for [section] name, or nullptr.
+template <typename Key>
+const Key *find_key(const std::vector<Key> &table, std::string_view section,
+		    std::string_view name)
+{
+	for (const auto &k : table)
+		if (section == k.section && name == k.name)
+			return &k;
+	return nullptr;
+}
+
+// Whether any key of the table lives in [section].
+template <typename Key>
+bool known_section(const std::vector<Key> &table, std::string_view section)
+{
+	for (const auto &k : table)
+		if (section == k.section)
+			return true;
+	return false;
+}
 
 } // namespace tilt_config

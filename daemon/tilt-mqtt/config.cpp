@@ -145,22 +145,6 @@ const std::vector<key> &keys()
 	return table;
 }
 
-const key *find_key(std::string_view section, std::string_view name)
-{
-	for (const auto &k : keys())
-		if (section == k.section && name == k.name)
-			return &k;
-	return nullptr;
-}
-
-bool known_section(std::string_view section)
-{
-	for (const auto &k : keys())
-		if (section == k.section)
-			return true;
-	return false;
-}
-
 // One parse: the settings so far, the keys seen and the first problem. The
 // handler lets no exception into inih (C): it is kept and rethrown after.
 struct parse_state {
@@ -183,11 +167,11 @@ int on_value(void *user, const char *section, const char *name, const char *valu
 			st.problem = tilt::quoted_text(nm) + " is outside any section";
 			return 0;
 		}
-		if (!known_section(sec)) {
+		if (!tilt_config::known_section(keys(), sec)) {
 			st.problem = "unknown section [" + tilt::escaped_text(sec) + "]";
 			return 0;
 		}
-		const key *k = find_key(sec, nm);
+		const key *k = tilt_config::find_key(keys(), sec, nm);
 		if (!k) {
 			st.problem = "unknown key " + tilt::quoted_text(nm) + " in [" + sec + "]";
 			return 0;

@@ -242,22 +242,6 @@ std::string at_line(std::size_t n)
 	return "config: line " + std::to_string(n) + ": ";
 }
 
-const key *find_key(std::string_view section, std::string_view name)
-{
-	for (const auto &k : keys())
-		if (section == k.section && name == k.name)
-			return &k;
-	return nullptr;
-}
-
-bool known_section(std::string_view section)
-{
-	for (const auto &k : keys())
-		if (section == k.section)
-			return true;
-	return false;
-}
-
 std::string_view trim(std::string_view s)
 {
 	const auto b = s.find_first_not_of(" \t\r");
@@ -371,7 +355,7 @@ int on_ini_value(void *user, const char *section, const char *name, const char *
 		}
 		if (section != st.section) {
 			st.section = section;
-			st.section_known = known_section(trim(st.section));
+			st.section_known = tilt_config::known_section(keys(), trim(st.section));
 			if (!st.section.empty() && !st.section_known)
 				st.warnings.push_back(at_line(st.header_line(st.section)) + "unknown section [" +
 						      tilt::escaped_text(std::string(trim(st.section))) +
@@ -385,7 +369,7 @@ int on_ini_value(void *user, const char *section, const char *name, const char *
 		if (!st.section_known)
 			return 1; // warned once at the section
 		const std::string sec(trim(st.section));
-		if (!find_key(sec, name)) {
+		if (!tilt_config::find_key(keys(), sec, name)) {
 			st.warnings.push_back(at_line(line_no) + "unknown key " + tilt::quoted_text(name) +
 					      " in [" + sec + "], ignoring it");
 			return 1;
