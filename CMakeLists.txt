@@ -32,6 +32,8 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
 # The package build (debian/rules) turns the tests off when DEB_BUILD_OPTIONS has nocheck.
 option(BUILD_TESTING "Build the tests" ON)
+# make bench's programs (tests/bench); the sanitized build leaves them out.
+option(TILT_BENCH "Build the benchmarks" ON)
 enable_testing()
 
 add_subdirectory(libtilt)

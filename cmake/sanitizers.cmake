@@ -23,6 +23,14 @@ if(TILT_SANITIZE OR TILT_FUZZ)
   endif()
 endif()
 
+# The sanitized test build (make test-sanitize, in make test): -O1 and line
+# tables only, as ASan's own documentation suggests — reports keep their file and
+# line, and the build costs far less than -O2 -g.
+if(TILT_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+endif()
+
 if(TILT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "TILT_FUZZ needs clang (CXX=clang++ CC=clang): libFuzzer is clang's")

@@ -12,9 +12,10 @@ src=$(cd "$(dirname "$0")/.." && pwd)
 asan=${1:-$src/build-asan}
 plain=${2:-$src/build}
 jobs=${JOBS:-$(nproc)}
+start=$(date +%s)
 
 if [ ! -f "$asan/CMakeCache.txt" ]; then
-	cmake -S "$src" -B "$asan" -DTILT_SANITIZE=ON >"$asan.configure.log" 2>&1 ||
+	cmake -S "$src" -B "$asan" -DTILT_SANITIZE=ON -DTILT_BENCH=OFF >"$asan.configure.log" 2>&1 ||
 		{ cat "$asan.configure.log" >&2; exit 1; }
 fi
 cmake --build "$asan" -j "$jobs" || exit 1
@@ -30,4 +31,5 @@ bash "$src/tests/dbus/run.sh" "$asan" || rc=1
 echo "== valgrind memcheck: a tiltd session ($plain)"
 bash "$src/tests/valgrind/tiltd_session.sh" "$plain" || rc=1
 [ $rc -eq 0 ] && echo "test-sanitize: passed" || echo "test-sanitize: FAILED"
+echo "test-sanitize: wall time $(($(date +%s) - start)) s"
 exit $rc

@@ -31,7 +31,7 @@ add_subdirectory(fuzz)
 # The iio backend against a fake libiio (its own binary: it links the fake).
 add_subdirectory(fake_iio)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(TILT_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dbus/CMakeLists.txt)
