@@ -248,7 +248,13 @@ static s16 adxc_model_out(const struct adxc_emul_model *m, enum adxc_chan ch)
 	return adxc_sat16((s32)m->sample[ch] + m->bias[ch]);
 }
 
-static void adxc_model_range_flags(struct adxc_emul_model *m)
+/*
+ * STATUS bits 1..3. The sweep's gyro_z is DATA_CNTR, a ramp from which a
+ * reader recovers the sample, not a rate: it never over-ranges (else every
+ * burst from n = 24001 to 41535 would be a fault, which a slow guest reaches).
+ */
+static void adxc_model_range_flags(struct adxc_emul_model *m,
+				   bool gyro_is_counter)
 {
 	int ch;
 	s32 v;
@@ -261,7 +267,7 @@ static void adxc_model_range_flags(struct adxc_emul_model *m)
 			m->status |= ADXC_STATUS_ACCEL_OR;
 	}
 	v = (s32)m->sample[ADXC_CH_GYRO_Z] + m->bias[ADXC_CH_GYRO_Z];
-	if (abs(v) > ADXC_GYRO_RANGE_LSB)
+	if (!gyro_is_counter && abs(v) > ADXC_GYRO_RANGE_LSB)
 		m->status |= ADXC_STATUS_GYRO_OR;
 	v = m->sample[ADXC_CH_TEMP];
 	if (v < ADXC_TEMP_MIN_LSB || v > ADXC_TEMP_MAX_LSB)
@@ -333,7 +339,7 @@ bool adxc_model_latch(struct adxc_emul *emul, ktime_t now)
 
 	m->data_cntr++;
 	adxc_model_compute(emul);
-	adxc_model_range_flags(m);
+	adxc_model_range_flags(m, env->waveform == ADXC_WAVE_SWEEP);
 	/*
 	 * An overrun is only meaningful while DRDY tells the host to read
 	 * every sample; a host polling without DRDY skips samples by design.
