@@ -62,6 +62,14 @@ else
 	# Back to the own trigger before the hrtimer goes.
 	echo "" >"$dev/trigger/current_trigger" 2>/dev/null
 fi
-check "rmdir hrtimer/t0" rmdir "$HRT/t0"
+# Removing the trigger is a use-after-free in the kernel itself (6.1.195's
+# industrialio-sw-trigger: trigger_drop_group() puts the configfs item after
+# iio_sw_trigger_destroy() freed it), which the debug kernel's KASAN reports.
+# There (kmemleak present: make test-kernel-debug) the trigger stays.
+if [ -e /sys/kernel/debug/kmemleak ]; then
+	skip "rmdir hrtimer/t0" "the kernel's sw-trigger removal is a use-after-free (KASAN)"
+else
+	check "rmdir hrtimer/t0" rmdir "$HRT/t0"
+fi
 emul_defaults
 detach
