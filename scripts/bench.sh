@@ -6,7 +6,10 @@
 #   scripts/bench.sh BUILD_DIR
 # Environment: TILT_BENCH_PARTS (Monte Carlo parts, default 1000),
 # TILT_BENCH_SERVICE_PARTS (service-life Monte Carlo parts of each kind, default 100),
-# TILT_BENCH_TILTD_SECONDS (tiltd measuring window, default 30).
+# TILT_BENCH_TILTD_SECONDS (tiltd measuring window, default 30), TILT_BENCH_GUEST=0
+# (skip the guest's tiltd/iio-sensor-proxy comparison), TILT_KERNELS (the
+# guest's kernels, default 61), TILT_BENCH_KERNEL_OUT (its output directory,
+# default BUILD_DIR/kernel-bench).
 set -euo pipefail
 
 BUILD=$(cd "${1:-build}" && pwd)
@@ -81,6 +84,101 @@ if command -v valgrind >/dev/null; then
 else
 	echo "valgrind not installed (make deps): instructions per sample not measured"
 fi
+
+section "tiltd and iio-sensor-proxy following the same emulated part in one guest (tests/kernel/guest/bench/cpu-share.sh)"
+# One boot of a test kernel (tests/kernel/vm/run.sh) whose guest runs the
+# bench directory instead of the suites. Never fails make bench: a missing tool
+# or a failed boot is "not measured", with the reason.
+guest_rows() { # guest_rows FIGURES KVER: the table of one kernel's figures
+	awk -v kver="$2" -v host="$(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)" '
+	function kv(line, key,   n, i, a, b) {
+		n = split(line, a, " ")
+		for (i = 1; i <= n; i++) { split(a[i], b, "="); if (b[1] == key) return substr(a[i], length(key) + 2) }
+		return ""
+	}
+	/^window_s=/ { win = kv($0, "window_s"); rate = kv($0, "rate_hz") }
+	/^error=/ { err = substr($0, 7) }
+	/^phase=/ {
+		ph = kv($0, "phase"); pr = kv($0, "proc")
+		if (pr == "guest") { gb[ph] = 100 * kv($0, "busy_ticks") / kv($0, "total_ticks"); next }
+		if (pr == "emulator") { bursts = kv($0, "bursts"); next }
+		if (pr == "buffer") { wm = kv($0, "watermark"); blen = kv($0, "length"); next }
+		k = ph "/" pr; seen[k] = 1
+		pct[k] = 100 * kv($0, "cpu_ns") / kv($0, "wall_ns"); ns[k] = kv($0, "cpu_ns")
+		wall[ph] = kv($0, "wall_ns"); hwm[k] = kv($0, "hwm_kb"); thr[k] = kv($0, "threads")
+		runs[k] = kv($0, "runs") / (kv($0, "wall_ns") / 1e9); ticks[k] = kv($0, "ticks")
+		if (kv($0, "sys_ticks") != "") ticks[k] = ticks[k] " (" kv($0, "sys_ticks") ")"
+		if (kv($0, "ended") > 0) thr[k] = thr[k] " (" kv($0, "ended") " ended)"
+	}
+	function row(what, k) {
+		if (!(k in seen)) { printf "  %-38s %14s\n", what, "not measured"; return }
+		printf "  %-38s %14.0f %9.3f %% %8.1f %11s %7.2f MB  %s\n", what, ns[k], pct[k], runs[k], ticks[k], hwm[k] / 1024, thr[k]
+	}
+	END {
+		if (err != "") { print "not measured: " err; exit }
+		printf "kernel %s, window %s s per process, TCG guest (1 vCPU); host %s\n\n", kver, win, host
+		printf "  %-38s %14s %11s %8s %11s %10s  %s\n", "process", "ns on CPU", "of one CPU", "runs/s", "ticks (sys)", "VmHWM", "threads"
+		row("iio-sensor-proxy, polling (claimed)", "proxy/iio-sensor-proxy")
+		row("tiltd, " rate " Hz buffered", "tiltd/tiltd")
+		row("  monitor-sensor (the proxy'"'"'s client)", "proxy/monitor-sensor")
+		row("  dbus-daemon, proxy phase", "proxy/dbus-daemon")
+		row("  dbus-daemon, tiltd phase", "tiltd/dbus-daemon")
+		if (bursts != "" && wall["tiltd"] > 0)
+			printf "  the emulator answered %d bursts in tiltd'"'"'s window: %.0f samples/s\n", bursts, bursts / (wall["tiltd"] / 1e9)
+		if (wm != "")
+			printf "  the driver'"'"'s buffer while tiltd read it: watermark %s, length %s samples\n", wm, blen
+		printf "  guest CPU busy (/proc/stat): %.1f %% with nobody reading, %.1f %% with the proxy, %.1f %% with tiltd\n",
+			gb["idle"], gb["proxy"], gb["tiltd"]
+		p = "proxy/iio-sensor-proxy"; t = "tiltd/tiltd"
+		if ((p in seen) && (t in seen) && pct[p] > 0) {
+			r = pct[t] / pct[p]
+			printf "  ratio tiltd / iio-sensor-proxy: CPU %.3f, VmHWM %.2f; target CPU < 0.1: %s\n",
+				r, hwm[t] / hwm[p], (r < 0.1 ? "met" : "NOT MET")
+			printf "ROW|tiltd/iio-sensor-proxy CPU, %s guest (ratio)|%.3f|< 0.1|%s\n", kver, r, (r < 0.1 ? "met" : "NOT MET")
+			printf "ROW|tiltd/iio-sensor-proxy VmHWM, %s guest (ratio)|%.2f|-|-\n", kver, hwm[t] / hwm[p]
+		} else {
+			print "  ratio: not measured (a process did not run its window: results/result.txt)"
+		}
+	}' "$1"
+}
+guest_bench() {
+	if [ "${TILT_BENCH_GUEST:-1}" = 0 ]; then
+		echo "not measured: TILT_BENCH_GUEST=0"
+		return
+	fi
+	if [ ! -x "$BIN/tiltd" ] || [ ! -x "$BIN/tiltctl" ]; then
+		echo "not measured: tiltd or tiltctl not built in $BUILD"
+		return
+	fi
+	local out=${TILT_BENCH_KERNEL_OUT:-$BUILD/kernel-bench} kernels=${TILT_KERNELS:-61} rc=0 line kver res n=0
+	mkdir -p "$out"
+	echo "booting test kernel(s) $kernels under QEMU (minutes under software emulation); log in $out/vm.log"
+	TILT_KERNELS=$kernels TILT_KERNEL_OUT=$out TILT_BUILD=$BUILD \
+		TILT_GUEST_SUITE_DIR=$src/tests/kernel/guest/bench \
+		bash "$src/tests/kernel/vm/run.sh" >"$out/vm.log" 2>&1 || rc=$?
+	# run.sh's summary: "test-kernel: PASS|FAIL <kver>: ..."
+	while read -r line; do
+		kver=${line#test-kernel: * }
+		kver=${kver%%:*}
+		res=$out/$kver/results
+		n=$((n + 1))
+		echo
+		if [ ! -s "$res/cpu-share.txt" ]; then
+			echo "$kver: not measured (${line#test-kernel: })"
+			continue
+		fi
+		guest_rows "$res/cpu-share.txt" "$kver" >"$work/guest.txt"
+		grep -v '^ROW|' "$work/guest.txt" || true
+		while IFS= read -r line; do
+			summary_rows+=("${line#ROW|}")
+		done < <(grep '^ROW|' "$work/guest.txt")
+		grep '^not ok' "$res/result.txt" | sed 's/^/  guest check failed: /' || true
+	done < <(grep -E '^test-kernel: (PASS|FAIL) ' "$out/vm.log")
+	if [ "$n" = 0 ]; then
+		echo "not measured: the test kernel did not run (status $rc): $(grep -m 1 'error:' "$out/vm.log" || tail -n 1 "$out/vm.log")"
+	fi
+}
+guest_bench
 
 section "tiltd at 1 kHz on the dummy backend (CPU share, memory)"
 if [ ! -x "$BIN/tiltd" ]; then

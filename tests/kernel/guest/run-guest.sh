@@ -70,8 +70,9 @@ kmemleak_check() { # kmemleak_check WHEN
 
 start=$(date +%s)
 # TILT_EXTRA_SUITES: a directory of suites of one harness only (arm64's
-# device-tree checks), run after these.
-for s in "$HERE"/suites/*.sh ${TILT_EXTRA_SUITES:+"$TILT_EXTRA_SUITES"/*.sh}; do
+# device-tree checks), run after these. TILT_GUEST_SUITE_DIR: another
+# directory instead of suites/ (make bench's bench/).
+for s in "${TILT_GUEST_SUITE_DIR:-$HERE/suites}"/*.sh ${TILT_EXTRA_SUITES:+"$TILT_EXTRA_SUITES"/*.sh}; do
 	name=$(basename "$s" .sh)
 	# shellcheck disable=SC2053 # a glob on purpose
 	[[ $name == ${TILT_GUEST_SUITES:-*} ]] || continue

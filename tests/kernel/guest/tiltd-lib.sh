@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 # shellcheck shell=bash
 # What the suites that run tiltd in the guest share (70-tiltd, 80-faults-e2e):
-# stopping a helper process, polling, and tiltctl on the suite's private bus
-# ($TILTCTL, $BUS). Sourced after lib.sh, not run.
+# stopping a helper process, polling, starting tiltd, and tiltctl on the
+# suite's private bus ($TILTCTL, $BUS). Sourced after lib.sh, not run.
 
 stop_pid() { # stop_pid PID: TERM, then KILL after 10 s; returns its exit status
 	local pid=$1 i
@@ -29,6 +29,22 @@ poll() { # poll SECONDS CMD...
 }
 
 tctl() { timeout -k 2 20 "$TILTCTL" "$@" --bus-address="$BUS"; }
+
+# start_tiltd LOGNAME ARGS...: tiltd as root in the background on $BUS, on the
+# iio backend at $RATE Hz, state in $WORK/state, log in $WORK/tiltd-LOGNAME.log
+# (70-tiltd, bench/cpu-share; 72-unprivileged has its own, as user tiltd).
+start_tiltd() {
+	local log=$WORK/tiltd-$1.log
+	shift
+	"$TILTD" --config=/dev/null --bus-address="$BUS" --log=stderr --backend=iio \
+		--state-dir="$WORK/state" --sample-rate="$RATE" "$@" >"$log" 2>&1 &
+	# shellcheck disable=SC2034 # the suite stops it
+	TILTD_PID=$!
+	TILTD_LOG=$log
+}
+
+# tiltd's log tail as a failure reason.
+tiltd_log() { tail -n 3 "$TILTD_LOG" 2>/dev/null | tr '\n' ' ' | cut -c1-300; }
 
 # A `tiltctl watch` started in the background sees only what tiltd signals after
 # its match rule is on the bus; a starved guest may take seconds to get there.

@@ -54,6 +54,7 @@ chroot /newroot /usr/bin/env -i \
 	TILT_GUEST_SUITES="$TILT_GUEST_SUITES" TILT_BUILD="$TILT_BUILD" \
 	TILT_CONSOLE_RESULTS="${TILT_CONSOLE_RESULTS:-}" \
 	TILT_SUITE_TIMEOUT="${TILT_SUITE_TIMEOUT:-}" \
+	TILT_GUEST_SUITE_DIR="${TILT_GUEST_SUITE_DIR:-}" \
 	/bin/bash "$TILT_ROOT/tests/kernel/guest/run-guest.sh" "$TILT_MODDIR"
 echo "init: guest runner exited with $?"
 sync

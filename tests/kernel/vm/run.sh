@@ -10,7 +10,8 @@
 # boot, default 2400: a bound against a hung guest, not a speed target),
 # TILT_VM_PARALLEL=0 (boot one after the other), TILT_GUEST_SUITES (glob of
 # suite names to run, default all), TILT_SUITE_TIMEOUT (s per guest suite,
-# default 1200).
+# default 1200), TILT_GUEST_SUITE_DIR (the guest runs the *.sh there instead of
+# tests/kernel/guest/suites: make bench's tests/kernel/guest/bench).
 #
 # TILT_KERNELS=debug (make test-kernel-debug): the kernel of
 # scripts/debug-kernel.sh instead, 6.1 with KASAN, lockdep, kmemleak and the
@@ -145,6 +146,7 @@ prepare() { # prepare <tag>
 		echo "TILT_BUILD='${TILT_BUILD:-$ROOT/build}'"
 		# Only when set: the guest's per-suite bound (run-guest.sh, 1200 s).
 		[ -z "${TILT_SUITE_TIMEOUT:-}" ] || echo "TILT_SUITE_TIMEOUT='$TILT_SUITE_TIMEOUT'"
+		[ -z "${TILT_GUEST_SUITE_DIR:-}" ] || echo "TILT_GUEST_SUITE_DIR='$TILT_GUEST_SUITE_DIR'"
 		# merge_console below reads results from the serial console
 		echo "TILT_CONSOLE_RESULTS=1"
 	} >"$ir/tilt.env"

@@ -95,18 +95,6 @@ emul_attitude() { # emul_attitude PITCH ROLL
 	emul_set accel_z "$z"
 }
 
-start_tiltd() { # start_tiltd LOGNAME ARGS...: tiltd in the background on the private bus
-	local log=$WORK/tiltd-$1.log
-	shift
-	"$TILTD" --config=/dev/null --bus-address="$BUS" --log=stderr --backend=iio \
-		--state-dir="$WORK/state" --sample-rate="$RATE" "$@" >"$log" 2>&1 &
-	TILTD_PID=$!
-	TILTD_LOG=$log
-}
-
-# tiltd's log tail as a failure reason.
-tiltd_log() { tail -n 3 "$TILTD_LOG" 2>/dev/null | tr '\n' ' ' | cut -c1-300; }
-
 stop_tiltd() { # stop_tiltd: SIGTERM ends tiltd cleanly (status 0)
 	local rc
 	if ! kill -0 "$TILTD_PID" 2>/dev/null; then

@@ -21,28 +21,23 @@
 . "$(dirname "$0")/../udevd-lib.sh"
 # shellcheck source=../../../lib/system-bus.sh
 . "$(dirname "$0")/../../../lib/system-bus.sh"
+# shellcheck source=../proxy-lib.sh
+. "$(dirname "$0")/../proxy-lib.sh"
 # shellcheck disable=SC2034 # CTX is lib.sh's check context
 
 WORK=/run/tilt-proxy
-PROXY=/usr/sbin/iio-sensor-proxy
-DBUS_PID="" PROXY_PID="" MONITOR_PID=""
 
-missing=""
-for b in "$PROXY" /usr/bin/monitor-sensor "$UDEVD" /usr/bin/udevadm; do
-	[ -x "$b" ] || missing="$missing $b"
-done
-command -v dbus-daemon >/dev/null || missing="$missing dbus-daemon"
+missing=$(proxy_missing)
 if [ -n "$missing" ]; then
 	not_ok "iio-sensor-proxy" "missing:$missing (scripts/deps.sh kernel installs iio-sensor-proxy)"
 	exit 0
 fi
 
 cleanup() {
-	stop_pid "$MONITOR_PID"
-	stop_pid "$PROXY_PID"
+	proxy_stop
 	udevd_stop
 	stop_pid "$DBUS_PID"
-	MONITOR_PID="" PROXY_PID="" DBUS_PID=""
+	DBUS_PID=""
 	keep_logs 75-sensor-proxy
 }
 trap cleanup EXIT
@@ -69,34 +64,20 @@ check_eq "udev tags the part for iio-sensor-proxy (80-iio-sensor-proxy.rules)" \
 	"iio-poll-accel iio-buffer-accel" "$type"
 
 # A bus configured like the system bus, with the proxy's installed policy.
-BUS=unix:path=$WORK/system_bus_socket
-system_bus_conf "$BUS" /etc/dbus-1/system.d/net.hadess.SensorProxy.conf >"$WORK/bus.conf"
-dbus-daemon --config-file="$WORK/bus.conf" --nofork --nopidfile >"$WORK/dbus.log" 2>&1 &
-DBUS_PID=$!
-poll 10 test -S "$WORK/system_bus_socket" || { not_ok "system-like bus" "$(tail -n 2 "$WORK/dbus.log")"; exit 0; }
-export DBUS_SYSTEM_BUS_ADDRESS=$BUS
+system_bus_start "$WORK" /etc/dbus-1/system.d/net.hadess.SensorProxy.conf ||
+	{ not_ok "system-like bus" "$(tail -n 2 "$WORK/dbus.log")"; exit 0; }
 
 # The part held upright (y down, as a screen in portrait) before anyone looks.
 emul_set accel_x 0
 emul_set accel_y -16384
 emul_set accel_z 0
-G_MESSAGES_DEBUG=all "$PROXY" --verbose >"$WORK/proxy.log" 2>&1 &
-PROXY_PID=$!
-monitor-sensor >"$WORK/monitor.log" 2>&1 &
-MONITOR_PID=$!
-if poll 60 grep -q '=== Has accelerometer' "$WORK/monitor.log"; then
+if proxy_start "$WORK" --verbose; then
 	ok "monitor-sensor: iio-sensor-proxy has an accelerometer"
 else
 	not_ok "monitor-sensor: iio-sensor-proxy has an accelerometer" \
 		"$(tail -n 3 "$WORK/monitor.log" | tr '\n' ' ') proxy: $(tail -n 3 "$WORK/proxy.log" | tr '\n' ' ')"
 	exit 0
 fi
-
-last_orientation() {
-	sed -n 's/.*orientation changed: //p; s/.*Has accelerometer (orientation: \(.*\)).*/\1/p' \
-		"$WORK/monitor.log" | tail -n 1
-}
-orientation_is() { [ "$(last_orientation)" = "$1" ]; }
 
 # Turned through the four screen orientations (the part's mount matrix is the
 # identity): the gravity vector in LSB, 16384 per g.
@@ -105,10 +86,10 @@ for step in "normal 0 -16384 0" "left-up 16384 0 0" "bottom-up 0 16384 0" "right
 	emul_set accel_x "$x"
 	emul_set accel_y "$y"
 	emul_set accel_z "$z"
-	if poll 30 orientation_is "$want"; then
+	if poll 30 orientation_is "$WORK" "$want"; then
 		ok "monitor-sensor reports $want for gravity ($x, $y, $z)"
 	else
-		not_ok "monitor-sensor reports $want for gravity ($x, $y, $z)" "last: '$(last_orientation)'"
+		not_ok "monitor-sensor reports $want for gravity ($x, $y, $z)" "last: '$(last_orientation "$WORK")'"
 	fi
 done
 
