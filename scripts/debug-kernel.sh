@@ -51,8 +51,9 @@ cache_key() {
 # Every CONFIG_ line of the fragments, exactly as written, in the .config
 # ("# CONFIG_X is not set" lines too).
 verify_config() { # verify_config <.config>
-	local cfg=$1 f line bad=0
+	local cfg=$1 f name line bad=0
 	for f in "${FRAGS[@]}"; do
+		name=${f##*/}
 		while IFS= read -r line; do
 			case $line in
 			CONFIG_*=* | "# CONFIG_"*" is not set") ;;
@@ -61,7 +62,7 @@ verify_config() { # verify_config <.config>
 			grep -qxF -- "$line" "$cfg" && continue
 			local opt=${line#\# }
 			opt=${opt%%[= ]*}
-			log "$(basename "$f"): '$line' did not stick, .config has: $(grep -E "^$opt=|^# $opt is not set" "$cfg" || echo nothing)"
+			log "$name: '$line' did not stick, .config has: $(grep -E "^$opt=|^# $opt is not set" "$cfg" || echo nothing)"
 			bad=1
 		done <"$f"
 	done
@@ -76,13 +77,14 @@ build() { # build <final dir>
 	mkdir -p "$tmp/src" "$tmp/build" "$tmp/root/boot"
 	tar -xJf "$TARBALL" -C "$tmp/src" --strip-components=1
 	local mk=(make -C "$tmp/src" O="$tmp/build")
-	"${mk[@]}" -s tinyconfig >"$tmp/config.log" 2>&1 &&
-		(cd "$tmp/build" && "$tmp/src/scripts/kconfig/merge_config.sh" -m .config "${FRAGS[@]}") \
-			>>"$tmp/config.log" 2>&1 &&
-		"${mk[@]}" -s olddefconfig >>"$tmp/config.log" 2>&1 || {
+	if ! {
+		"${mk[@]}" -s tinyconfig &&
+			(cd "$tmp/build" && "$tmp/src/scripts/kconfig/merge_config.sh" -m .config "${FRAGS[@]}") &&
+			"${mk[@]}" -s olddefconfig
+	} >"$tmp/config.log" 2>&1; then
 		cat "$tmp/config.log" >&2
 		die "configuring the kernel failed"
-	}
+	fi
 	verify_config "$tmp/build/.config"
 	"${mk[@]}" -j"$JOBS" bzImage modules >"$tmp/build.log" 2>&1 || {
 		tail -n 40 "$tmp/build.log" >&2
