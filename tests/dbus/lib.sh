@@ -103,11 +103,26 @@ start_tiltd() {
 			TILTD_PID=
 			return 1
 		fi
-		ping_tiltd && return 0
+		ping_tiltd && { wait_first_reading; return 0; }
 		sleep 0.1
 	done
 	sed 's/^/        tiltd: /' "$log"
 	return 1
+}
+
+# tiltd owns its name before its first averaged batch, and Pitch is NaN ("not
+# available") until then. Checks read values right after a start, so the start
+# waits for that first reading rather than the checks for a fixed time (a loaded
+# machine or a sanitized tiltd takes longer than any sleep). A scenario without a
+# reading (a fault, a vanished part) ends the wait once SensorState says so; the
+# wait itself never fails a test.
+wait_first_reading() {
+	local i
+	for i in $(seq $((TILTD_START_S * 10))); do
+		case $(prop_busctl Pitch 2>/dev/null) in '' | nan | -nan) ;; *) return 0 ;; esac
+		case $(prop_busctl SensorState 2>/dev/null) in '' | '"running"') ;; *) return 0 ;; esac
+		sleep 0.1
+	done
 }
 
 stop_tiltd() {
