@@ -156,6 +156,8 @@ static void judge_record(const struct opts *o, const struct sample *s, size_t n)
 	long missing = 0, faulty = 0, unmatched = 0, ts_bad = 0, no_latch = 0;
 	long first_b = -1, last_b = -1, stale = 0;
 	size_t lc = 0;
+	/* The first stamp outside its window, for the log of a failed check */
+	char ts_bad_first[192] = "none";
 	int64_t *lat_ns = calloc(n ? n : 1, sizeof(*lat_ns));
 	size_t nlat = 0;
 	/* DATA_CNTR -> latest latch index (the record is shorter than 2^16) */
@@ -210,8 +212,17 @@ static void judge_record(const struct opts *o, const struct sample *s, size_t n)
 			continue;
 		}
 		if (s[i].ts < lat[l].t_ns ||
-		    ((size_t)l + 1 < nl && s[i].ts >= lat[l + 1].t_ns))
-			ts_bad++;
+		    ((size_t)l + 1 < nl && s[i].ts >= lat[l + 1].t_ns)) {
+			if (!ts_bad++)
+				snprintf(ts_bad_first, sizeof(ts_bad_first),
+					 "sample %zu (DATA_CNTR %u): stamp at DRDY%+" PRId64
+					 " ns, next DRDY at %+" PRId64 " ns, its burst at %+" PRId64
+					 " ns, previous DRDY at %+" PRId64 " ns",
+					 i, c, s[i].ts - lat[l].t_ns,
+					 (size_t)l + 1 < nl ? lat[l + 1].t_ns - lat[l].t_ns : 0,
+					 bur[m].t_ns - lat[l].t_ns,
+					 l > 0 ? lat[l - 1].t_ns - lat[l].t_ns : 0);
+		}
 		if (nlat < n)
 			lat_ns[nlat++] = s[i].ts - lat[l].t_ns;
 	}
@@ -247,6 +258,7 @@ static void judge_record(const struct opts *o, const struct sample *s, size_t n)
 	printf("rec_missing=%ld\nrec_faulty=%ld\nrec_unmatched=%ld\nrec_no_latch=%ld\n",
 	       missing, faulty, unmatched, no_latch);
 	printf("rec_ts_bad=%ld\nrec_stale=%ld\n", ts_bad, stale);
+	printf("rec_ts_bad_first=%s\n", ts_bad_first);
 	printf("rec_latency_med_ns=%" PRId64 "\nrec_latency_p99_ns=%" PRId64
 	       "\nrec_latency_max_ns=%" PRId64 "\n",
 	       nlat ? lat_ns[nlat / 2] : 0, nlat ? lat_ns[nlat * 99 / 100] : 0,

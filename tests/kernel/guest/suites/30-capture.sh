@@ -43,6 +43,7 @@ run_capture() { # run_capture PART RATE SECONDS
 	check_eq "timestamps monotonic" 0 "${CC[ts_nonmono]}"
 	check_eq "every sample's DRDY is in the record" 0 "${CC[rec_no_latch]}"
 	check_eq "each timestamp in [its DRDY, the next DRDY)" 0 "${CC[rec_ts_bad]}"
+	[ "${CC[rec_ts_bad]:-0}" = 0 ] || note "the first stamp outside: ${CC[rec_ts_bad_first]}"
 	check_ge "driver samples counter" "$n" "$((c1[samples] - c0[samples]))"
 	# A gap in the capture is a chip overrun the driver saw and counted, or a
 	# sample it counted as a buffer overflow.
