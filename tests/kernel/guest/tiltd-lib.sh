@@ -4,6 +4,11 @@
 # stopping a helper process, polling, starting tiltd, and tiltctl on the
 # suite's private bus ($TILTCTL, $BUS). Sourced after lib.sh, not run.
 
+# The binaries under test: the checkout's build, or TILT_BUILD.
+BUILD=${TILT_BUILD:-$TILT_ROOT/build}
+TILTD=$BUILD/bin/tiltd
+TILTCTL=$BUILD/bin/tiltctl
+
 stop_pid() { # stop_pid PID: TERM, then KILL after 10 s; returns its exit status
 	local pid=$1 i
 	[ -n "$pid" ] || return 0

@@ -28,9 +28,6 @@
 . "$(dirname "$0")/../proxy-lib.sh"
 # shellcheck disable=SC2034 # CTX is lib.sh's check context
 
-BUILD=${TILT_BUILD:-$TILT_ROOT/build}
-TILTD=$BUILD/bin/tiltd
-TILTCTL=$BUILD/bin/tiltctl
 WORK=/run/tilt-bench
 RATE=1000
 WINDOW=30

@@ -11,9 +11,6 @@
 . "$(dirname "$0")/../tiltd-lib.sh"
 # shellcheck disable=SC2034 # CTX is lib.sh's check context
 
-BUILD=${TILT_BUILD:-$TILT_ROOT/build}
-TILTD=$BUILD/bin/tiltd
-TILTCTL=$BUILD/bin/tiltctl
 WORK=/run/tilt-e2e
 BUS=unix:path=/run/tilt-e2e.sock
 RATE=250

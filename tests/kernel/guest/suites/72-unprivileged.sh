@@ -28,9 +28,6 @@ fi
 # shellcheck source=../../../lib/system-bus.sh
 . "$(dirname "$0")/../../../lib/system-bus.sh"
 
-BUILD=${TILT_BUILD:-$TILT_ROOT/build}
-TILTD=$BUILD/bin/tiltd
-TILTCTL=$BUILD/bin/tiltctl
 WORK=/run/tilt-unpriv
 BUS=unix:path=$WORK/system_bus_socket
 TEST_RULES=/run/udev/rules.d/59-tiltd-test-emulator.rules

@@ -13,9 +13,6 @@
 . "$(dirname "$0")/../tiltd-lib.sh"
 # shellcheck disable=SC2034 # CTX is lib.sh's check context
 
-BUILD=${TILT_BUILD:-$TILT_ROOT/build}
-TILTD=$BUILD/bin/tiltd
-TILTCTL=$BUILD/bin/tiltctl
 NOTIFY_LISTEN=$TILT_TOOLS/notify-listen
 WORK=/run/tilt-faults
 BUS=unix:path=$WORK/bus.sock
