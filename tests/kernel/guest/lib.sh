@@ -58,10 +58,16 @@ check_eq() { # check_eq NAME EXPECTED ACTUAL
 	if [ "$2" = "$3" ]; then ok "$1"; else not_ok "$1" "expected '$2', got '$3'"; fi
 }
 
-# Numbers as text: compared numerically, within an absolute tolerance.
+# Numbers as text, compared numerically: |ACTUAL - EXPECTED| <= TOL. ACTUAL
+# must be a decimal number as printf("%g") writes it, exponent included
+# (tiltctl prints a roll of 4.8e-15 so); anything else is not near.
+is_near() { # is_near ACTUAL EXPECTED TOL
+	[[ $1 =~ ^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$ ]] || return 1
+	awk -v a="$1" -v e="$2" -v t="$3" 'BEGIN { d = e - a; if (d < 0) d = -d; exit !(d <= t) }'
+}
+
 check_near() { # check_near NAME EXPECTED ACTUAL TOL
-	if awk -v e="$2" -v a="$3" -v t="$4" 'BEGIN { if (a == "" || a !~ /^-?[0-9.eE+-]+$/) exit 1;
-			d = e - a; if (d < 0) d = -d; exit !(d <= t) }'; then
+	if is_near "$3" "$2" "$4"; then
 		ok "$1"
 	else
 		not_ok "$1" "expected $2 ± $4, got '$3'"

@@ -234,7 +234,7 @@ if poll 60 state_is running; then
 	echo "phase=tiltd proc=buffer watermark=$(rd_file "$dev/buffer/watermark")" \
 		"length=$(rd_file "$dev/buffer/length")" >>"$FIG"
 	note "the emulator answered $((bursts1 - bursts0)) bursts in the window"
-	pitch_near() { [[ $(prop Pitch) =~ ^-?[0-9.]+$ ]] && awk -v a="$(prop Pitch)" 'BEGIN { exit !(a > -46 && a < -44) }'; }
+	pitch_near() { is_near "$(prop Pitch)" -45 1; }
 	if poll 30 pitch_near; then
 		ok "tiltd followed the part (pitch -45° last)"
 	else

@@ -187,15 +187,12 @@ stop_tiltd() {
 }
 state_is() { [ "$(prop SensorState)" = "$1" ]; }
 alarm_is() { [ "$(emul_get alarm)" = "$1" ]; }
-# |VALUE - EXPECTED| <= TOL
-within() { awk -v e="$2" -v a="$1" -v t="$3" 'BEGIN { if (a !~ /^-?[0-9.]+$/) exit 1;
-	d = e - a; if (d < 0) d = -d; exit !(d <= t) }'; }
 # Pitch and Roll in one call: tiltctl's output is "Pitch=…" and "Roll=…" lines.
 angles_are() {
 	local out
 	out=$(tctl get Pitch Roll 2>/dev/null) || return 1
-	[[ $out =~ Pitch=([^$'\n']*) ]] && within "${BASH_REMATCH[1]}" "$1" 0.05 &&
-		[[ $out =~ Roll=([^$'\n']*) ]] && within "${BASH_REMATCH[1]}" "$2" 0.05
+	[[ $out =~ Pitch=([^$'\n']*) ]] && is_near "${BASH_REMATCH[1]}" "$1" 0.05 &&
+		[[ $out =~ Roll=([^$'\n']*) ]] && is_near "${BASH_REMATCH[1]}" "$2" 0.05
 }
 # attitude PITCH ROLL X Y Z: the emulator at rest with specific force (X, Y, Z)
 # LSB (16384 per g; the mount matrix is the identity), which an ideal part
