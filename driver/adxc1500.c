@@ -231,6 +231,8 @@ struct adxc1500_chip_info {
 #define ADXC1500_DRDY_RING			16
 /* bursts the DATA_CNTR-to-DRDY offset is judged over, see adxc1500_cntr_offset() */
 #define ADXC1500_CNTR_WINDOW			8
+/* DATA_CNTR reads that narrow a lone burst's interval, see adxc1500_cntr_narrow() */
+#define ADXC1500_CNTR_NARROW_TRIES		3
 
 /**
  * struct adxc1500_state - driver state, in iio_priv()
@@ -1175,6 +1177,34 @@ static u16 adxc1500_cntr_offset(struct adxc1500_state *st, u16 cntr,
 	return hi;
 }
 
+/*
+ * A burst alone in its session's window (the first, or the first after the
+ * offset moved) has no other to narrow its interval, and when a DRDY came
+ * during it the interval's top may name the DRDY before its sample's. A
+ * DATA_CNTR read with no DRDY during it names the last counted DRDY's
+ * sample, like the usual burst: add it to the window. A few tries, then the
+ * burst stands alone; a failed read only costs the narrowing.
+ */
+static u16 adxc1500_cntr_narrow(struct adxc1500_state *st, u16 off)
+{
+	unsigned int before, after, tries;
+	u16 cntr;
+	int ret;
+
+	for (tries = 0; tries < ADXC1500_CNTR_NARROW_TRIES; tries++) {
+		before = atomic_read_acquire(&st->drdy_seq);
+		scoped_guard(mutex, &st->lock)
+			ret = adxc1500_read_reg(st, ADXC1500_DATA_CNTR_REG, &cntr);
+		after = atomic_read_acquire(&st->drdy_seq);
+		if (ret)
+			break;
+		if (before == after)
+			return adxc1500_cntr_offset(st, cntr, before, after);
+	}
+
+	return off;
+}
+
 /* The nominal sample period, for a DRDY that is no longer in the ring */
 static s64 adxc1500_period_ns(struct adxc1500_state *st)
 {
@@ -1187,9 +1217,13 @@ static s64 adxc1500_sample_time(struct adxc1500_state *st,
 				u16 cntr, s64 read_end_ts)
 {
 	u16 off = adxc1500_cntr_offset(st, cntr, seq_before, seq_after);
-	s16 back = (s16)((u16)seq_after - (u16)(cntr - off));
 	unsigned int seq, newest;
+	s16 back;
 	s64 ts;
+
+	if (st->cntr_seq_n == 1 && seq_after != seq_before)
+		off = adxc1500_cntr_narrow(st, off);
+	back = (s16)((u16)seq_after - (u16)(cntr - off));
 
 	/* latched before the burst, its interrupt not handled yet */
 	if (back < 0)

@@ -32,6 +32,7 @@ enum adxc_param_id {
 	ADXC_P_FAULT_SPI_ERROR,
 	ADXC_P_FAULT_SELFTEST,
 	ADXC_P_FAULT_DROP_DRDY,
+	ADXC_P_LATCH_IN_BURST,
 	ADXC_P_PROD_ID,
 	ADXC_P_SERIAL_NUM,
 	ADXC_P_BUTTON,
@@ -63,6 +64,7 @@ static const struct adxc_param adxc_params[] = {
 	{ "fault_spi_error", ADXC_P_FAULT_SPI_ERROR, 0644, 0, U32_MAX },
 	{ "fault_selftest", ADXC_P_FAULT_SELFTEST, 0644, 0, 1 },
 	{ "fault_drop_drdy", ADXC_P_FAULT_DROP_DRDY, 0644, 0, U32_MAX },
+	{ "latch_in_burst", ADXC_P_LATCH_IN_BURST, 0644, 0, U32_MAX },
 	{ "prod_id", ADXC_P_PROD_ID, 0644, 0, U16_MAX },
 	{ "serial_num", ADXC_P_SERIAL_NUM, 0644, 0, U16_MAX },
 	{ "button", ADXC_P_BUTTON, 0644, 0, 1 },
@@ -109,6 +111,8 @@ static s64 adxc_param_get_locked(struct adxc_emul *emul, enum adxc_param_id id)
 		return env->fault_selftest;
 	case ADXC_P_FAULT_DROP_DRDY:
 		return env->fault_drop_drdy;
+	case ADXC_P_LATCH_IN_BURST:
+		return env->latch_in_burst;
 	case ADXC_P_PROD_ID:
 		return env->prod_id;
 	case ADXC_P_SERIAL_NUM:
@@ -161,6 +165,9 @@ static void adxc_param_set_locked(struct adxc_emul *emul,
 		break;
 	case ADXC_P_FAULT_DROP_DRDY:
 		env->fault_drop_drdy = (u32)v;
+		break;
+	case ADXC_P_LATCH_IN_BURST:
+		env->latch_in_burst = (u32)v;
 		break;
 	case ADXC_P_PROD_ID:
 		env->prod_id = (u16)v;

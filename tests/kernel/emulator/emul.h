@@ -207,6 +207,7 @@ struct adxc_emul_env {
 	u32 fault_spi_error;
 	bool fault_selftest;
 	u32 fault_drop_drdy;
+	u32 latch_in_burst;		/* bursts that latch a sample first */
 	u16 prod_id;
 	u16 serial_num;			/* 0: the part's own */
 	bool button;

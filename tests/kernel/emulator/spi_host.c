@@ -171,7 +171,7 @@ static void adxc_period_run(struct adxc_emul *emul, struct spi_message *msg,
 	bool frame = p->link_ok && p->len == ADXC_FRAME_LEN;
 	bool burst = p->link_ok && p->len == ADXC_BURST_LEN;
 	unsigned long flags;
-	bool rearm = false;
+	bool rearm = false, fire = false;
 	ktime_t now;
 
 	if (frame)
@@ -183,6 +183,15 @@ static void adxc_period_run(struct adxc_emul *emul, struct spi_message *msg,
 		adxc_put_be32(adxc_model_frame(emul, adxc_be32(tx), now, &rearm),
 			      rx);
 	} else if (burst && emul->model.burst_armed) {
+		/*
+		 * latch_in_burst: a sample (and its DRDY) comes just as the
+		 * burst starts, so the burst brings it, and the DRDY counts
+		 * before the host's read ends: the race a late handler runs.
+		 */
+		if (emul->env.latch_in_burst) {
+			emul->env.latch_in_burst--;
+			fire = adxc_model_latch(emul, now);
+		}
 		adxc_model_burst(emul, rx, now);
 	} else {
 		adxc_model_no_frame(emul);
@@ -191,6 +200,8 @@ static void adxc_period_run(struct adxc_emul *emul, struct spi_message *msg,
 	if (rearm)
 		adxc_drdy_rearm_locked(emul);
 	raw_spin_unlock_irqrestore(&emul->lock, flags);
+	if (fire)
+		adxc_irq_fire_safe(emul, ADXC_HWIRQ_DRDY);
 
 	adxc_period_scatter(msg, p, rx,
 			    frame ? ADXC_FRAME_LEN : burst ? ADXC_BURST_LEN : 0);

@@ -164,6 +164,7 @@ emul_defaults() {
 	emul_set fault_spi_error 0
 	emul_set fault_selftest 0
 	emul_set fault_drop_drdy 0
+	emul_set latch_in_burst 0
 	emul_set prod_id 0
 	emul_set serial_num 0
 	emul_set record 0

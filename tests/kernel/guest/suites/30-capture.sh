@@ -5,7 +5,8 @@
 # nominal wall-clock periods (the host's): the sample count; every clean burst
 # the chip sent is in the capture exactly once and nothing else is; every value
 # equals the waveform; each timestamp lies between the DRDY of its own sample
-# and the DRDY of the next one; the rate in DEC_RATE. How many samples the chip
+# and the DRDY of the next one, also when a DRDY comes during the session's
+# first burst; the rate in DEC_RATE. How many samples the chip
 # latched that nobody read (a starved vCPU) and the IRQ latency are notes: the
 # nominal figures are make bench's.
 . "$(dirname "$0")/../lib.sh"
@@ -13,10 +14,10 @@
 load_driver >/dev/null 2>&1
 load_emul >/dev/null 2>&1
 
-run_capture() { # run_capture PART RATE SECONDS
+run_capture() { # run_capture PART RATE SECONDS [WHAT]
 	local part=$1 rate=$2 n=$(($2 * $3)) f=/tmp/cap-$1-$2.bin
 	local -A c0 c1
-	CTX="$part@${rate}Hz"
+	CTX="$part@${rate}Hz${4:+ $4}"
 	check_eq "DEC_RATE for $rate Hz" "$((4000 / rate - 1))" "$(($(emul_reg DEC_RATE)))"
 	counters_snapshot "$dev" c0
 	record_start
@@ -65,6 +66,13 @@ for part in 1501 1500; do
 	fi
 	sweep_setup "$dev" 250
 	run_capture "$part" 250 3
+	# The session's first burst brings a sample whose DRDY came during it
+	# (what a late handler meets now and then, here on demand): it has no
+	# earlier burst to tell its DRDY from the one before, and must still be
+	# stamped with its own.
+	emul_set latch_in_burst 1
+	run_capture "$part" 250 1 "first burst with a DRDY in it"
+	check_eq "the first burst latched a sample as it began" 0 "$(emul_get latch_in_burst)"
 done
 CTX=""
 emul_defaults
