@@ -23,6 +23,9 @@ namespace {
 constexpr std::size_t max_batch = 4096;
 constexpr auto reconnect_interval = std::chrono::seconds(1);
 constexpr auto replay_tick = std::chrono::milliseconds(20);
+// The batch clock may fire this much late, so that the kernel can fold its
+// expiry into another wakeup (µs).
+constexpr std::uint64_t batch_clock_accuracy = 2000;
 
 void check(int r, const char *what)
 {
@@ -243,6 +246,15 @@ void manager::attach_sensor()
 		      "Failed to watch the sensor");
 		named(src, "sensor-samples");
 		break;
+	case pacing::batch_clock:
+		// Polled, the IIO buffer would wake us for every sample it takes in,
+		// whatever its watermark: a clock reads it a batch at a time.
+		check(sd_event_add_time_relative(event_.get(), &src, CLOCK_MONOTONIC,
+						 static_cast<std::uint64_t>(link_.batch_interval().count()),
+						 batch_clock_accuracy, on_samples_timer, this),
+		      "Failed to add the sensor's batch clock");
+		named(src, "sensor-batch-clock");
+		break;
 	case pacing::timer:
 		// A file has no clock: a timer releases the samples the file's rate
 		// owes since the last tick.
@@ -341,6 +353,10 @@ void manager::on_samples_ready()
 	if (link_.wakeup() == pacing::timer) {
 		want = link_.owed(now(), max_batch);
 		set_relative(sample_source_.get(), replay_tick);
+	} else if (link_.wakeup() == pacing::batch_clock) {
+		// From now, not from the last expiry: a late read that took a
+		// backlog leaves the next a whole batch to gather.
+		set_relative(sample_source_.get(), link_.batch_interval());
 	}
 	const read_result r = link_.read(sink_, want);
 	// Told before the batch pings the watchdog again.

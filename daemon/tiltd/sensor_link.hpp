@@ -35,6 +35,7 @@ using backend_factory = std::function<std::unique_ptr<tilt::backend>(const setti
 // How the manager wakes the link up while it runs.
 enum class pacing {
 	poll_fd,      // POLLIN on poll_fd()
+	batch_clock,  // a timer, every batch_interval(): see tilt::backend
 	timer,        // a file with a rate and no clock: a periodic timer, see owed()
 	always_ready, // as fast as the loop allows
 };
@@ -86,6 +87,11 @@ public:
 	[[nodiscard]] tilt::backend *backend() const { return backend_.get(); }
 	[[nodiscard]] pacing wakeup() const { return pacing_; }
 	[[nodiscard]] int poll_fd() const { return backend_ ? backend_->poll_fd() : -1; }
+	// pacing::batch_clock: the time between reads.
+	[[nodiscard]] std::chrono::microseconds batch_interval() const
+	{
+		return backend_ ? backend_->batch_interval() : std::chrono::microseconds{};
+	}
 	// Sensor: "model serial, description"; empty without a backend.
 	[[nodiscard]] std::string description() const;
 	// SampleRate: the backend's while running, else 0.

@@ -3,6 +3,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string_view>
 
@@ -299,6 +300,14 @@ std::size_t batch_size(std::size_t option, double rate_hz)
 		return option;
 	return rate_hz > 0.0 ? std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(rate_hz / 20.0)))
 			     : 16;
+}
+
+std::chrono::microseconds batch_duration(std::size_t batch, double rate_hz)
+{
+	if (!(rate_hz > 0.0))
+		return {};
+	return std::chrono::microseconds(
+		static_cast<std::int64_t>(std::llround(static_cast<double>(batch) * 1e6 / rate_hz)));
 }
 
 bool lost_device_error(ssize_t err)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -97,6 +98,8 @@ void select_own_trigger(iio_context *ctx, iio_device *dev, const device_names &n
 
 // Samples per refill: the option, or about 20 wakeups per second.
 [[nodiscard]] std::size_t batch_size(std::size_t option, double rate_hz);
+// The time `batch` samples take at `rate_hz`; zero for an unknown rate.
+[[nodiscard]] std::chrono::microseconds batch_duration(std::size_t batch, double rate_hz);
 
 // A refill error that means the device is gone (unbind, unplug, iiod lost).
 [[nodiscard]] bool lost_device_error(ssize_t err);

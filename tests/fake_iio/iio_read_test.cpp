@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -241,6 +242,8 @@ TEST_F(IioRead, ConfigurationIsAppliedToTheDevice)
 	EXPECT_FALSE(st.blocking);
 	EXPECT_EQ(st.buffer_samples, 25u);
 	EXPECT_GE(b.poll_fd(), 0);
+	// Its fd would wake the loop per sample: read on a clock, 25 samples at 500 Hz.
+	EXPECT_EQ(b.batch_interval(), std::chrono::milliseconds(50));
 	// The kernel's layout: s16 ×3 at 0/2/4, s32 at 8 (aligned to 4), s16 at 12,
 	// voltage0 left out, s64 at 16 (aligned to 8).
 	EXPECT_EQ(fake_iio::offset_of("anglvel_z"), 8u);
@@ -341,6 +344,7 @@ TEST_F(IioRead, DeviceLossClosesAndReconnectReopens)
 	EXPECT_EQ(b.read(sink, 100), read_status::device_lost);
 	EXPECT_EQ(n, 1u); // what came before the loss is delivered
 	EXPECT_EQ(b.poll_fd(), -1);
+	EXPECT_EQ(b.batch_interval(), std::chrono::microseconds(0)) << "nothing to read on a clock";
 	EXPECT_EQ(fake_iio::stats().buffers_alive, 0);
 	EXPECT_EQ(fake_iio::stats().contexts_alive, 0);
 	EXPECT_EQ(b.read(sink, 100), read_status::device_lost);
@@ -410,6 +414,8 @@ TEST_F(IioRead, UnpollableContextReadsThroughTheRefillThread)
 		EXPECT_EQ(count_entries("/proc/self/task"), threads + 1);
 		const int fd = b.poll_fd();
 		ASSERT_GE(fd, 0);
+		EXPECT_EQ(b.batch_interval(), std::chrono::microseconds(0))
+			<< "the thread's eventfd wakes once per batch: poll it";
 		// Nothing yet: the thread blocks in refill, the fd is quiet.
 		pollfd p{fd, POLLIN, 0};
 		EXPECT_EQ(::poll(&p, 1, 0), 0);

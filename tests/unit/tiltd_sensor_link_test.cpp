@@ -12,6 +12,9 @@
 #include "sensor_link.hpp"
 #include "tilt/dummy_backend.hpp"
 #include "tilt/error.hpp"
+#include "tilt/unique_fd.hpp"
+
+#include <sys/eventfd.h>
 
 using namespace tiltd;
 using namespace std::chrono;
@@ -62,7 +65,43 @@ private:
 	tilt::sensor_info info_;
 };
 
+// A backend with a pollable fd (an eventfd, never readable) and a given batch
+// interval: what decides how the manager wakes the link.
+class pollable_backend final : public tilt::backend {
+public:
+	explicit pollable_backend(microseconds batch) : batch_(batch) {}
+	[[nodiscard]] const tilt::sensor_info &info() const override { return info_; }
+	[[nodiscard]] int poll_fd() const override { return fd_.get(); }
+	[[nodiscard]] microseconds batch_interval() const override { return batch_; }
+	tilt::read_status read(const tilt::sample_sink &, std::size_t) override { return tilt::read_status::ok; }
+
+private:
+	microseconds batch_;
+	tilt::unique_fd fd_{::eventfd(0, EFD_CLOEXEC)};
+	tilt::sensor_info info_{"adxc1501", "1", "pollable", 3, true, true, 1000.0, tilt::identity3};
+};
+
+backend_factory pollable(microseconds batch)
+{
+	return [batch](const settings &) -> std::unique_ptr<tilt::backend> {
+		return std::make_unique<pollable_backend>(batch);
+	};
+}
+
 } // namespace
+
+TEST(TiltdSensorLink, APollableSourceIsReadOnItsBatchClockWhenItHasOne)
+{
+	sensor_link clocked(pollable(milliseconds(50)));
+	ASSERT_TRUE(clocked.open(settings{}));
+	EXPECT_EQ(clocked.wakeup(), pacing::batch_clock);
+	EXPECT_EQ(clocked.batch_interval(), milliseconds(50));
+
+	sensor_link polled(pollable(microseconds(0)));
+	ASSERT_TRUE(polled.open(settings{}));
+	EXPECT_EQ(polled.wakeup(), pacing::poll_fd);
+	EXPECT_GE(polled.poll_fd(), 0);
+}
 
 TEST(TiltdSensorLink, SensorStateStringsAreTheDocumentedOnes)
 {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -54,6 +55,13 @@ public:
 	// A file descriptor to poll for POLLIN inside an event loop, or -1 for a source
 	// that is always ready (files, an unpaced simulation).
 	[[nodiscard]] virtual int poll_fd() const = 0;
+
+	// A poll_fd() that wakes its poller for every sample although read() takes
+	// them a batch at a time (an IIO buffer: the kernel wakes the poll queue on
+	// each sample it pushes, whatever the watermark) is cheaper read on a
+	// clock: this is the time one batch takes to arrive. Zero: wait on
+	// poll_fd().
+	[[nodiscard]] virtual std::chrono::microseconds batch_interval() const { return {}; }
 
 	// Deliver the samples that are ready now, at most max_samples of them, without
 	// blocking when poll_fd() >= 0. Every sample read is delivered: none is dropped.

@@ -91,6 +91,9 @@ public:
 	[[nodiscard]] const sensor_info &info() const override;
 	// Changes after a reconnect(): register the new one.
 	[[nodiscard]] int poll_fd() const override;
+	// A local buffer's batch at the sample rate (its fd wakes per sample);
+	// zero over the network, whose reader thread wakes once per batch.
+	[[nodiscard]] std::chrono::microseconds batch_interval() const override;
 	read_status read(const sample_sink &sink, std::size_t max_samples) override;
 	bool reconnect() override;
 

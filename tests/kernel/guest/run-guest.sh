@@ -76,6 +76,7 @@ for s in "${TILT_GUEST_SUITE_DIR:-$HERE/suites}"/*.sh ${TILT_EXTRA_SUITES:+"$TIL
 	name=$(basename "$s" .sh)
 	# shellcheck disable=SC2053 # a glob on purpose
 	[[ $name == ${TILT_GUEST_SUITES:-*} ]] || continue
+	ran=$((${ran:-0} + 1))
 	t0=$(date +%s)
 	# 90-suspend ends the guest (it reports on the console): check before it.
 	[ "$name" != 90-suspend ] || { SUITE=run-guest kmemleak_check "before $name"; }
@@ -88,6 +89,8 @@ for s in "${TILT_GUEST_SUITE_DIR:-$HERE/suites}"/*.sh ${TILT_EXTRA_SUITES:+"$TIL
 	note "took $(($(date +%s) - t0)) s"
 done
 SUITE=run-guest
+# A glob that names no suite (a typo, two globs in one) must not pass as a run.
+[ "${ran:-0}" -gt 0 ] || not_ok "suites" "none matches TILT_GUEST_SUITES='${TILT_GUEST_SUITES:-*}'"
 note "suites took $(($(date +%s) - start)) s"
 kmemleak_check "after the suites"
 

@@ -177,6 +177,28 @@ check "Sensor names the label" has "${P[Sensor]}" tilt-emul
 check_near "SampleRate is the requested $RATE Hz" "$RATE" "${P[SampleRate]}" 0.5
 check_eq "CalibrationState of a fresh state dir" uncalibrated "${P[CalibrationState]}"
 
+# The buffer's fd would wake tiltd for every sample the driver pushes, whatever
+# the watermark; tiltd reads it on a clock instead, a batch (RATE/20 samples)
+# at a time. Over a quiet window (nobody calls tiltd) its wakeups cannot
+# outnumber the clock's expiries, a starved guest only has fewer, with room for
+# the liveness timer; woken per sample they would be about RATE a second.
+ctxt_switches() {
+	local k v n=0
+	while read -r k v; do
+		[[ $k == *ctxt_switches: ]] && n=$((n + v))
+	done <"/proc/$TILTD_PID/status"
+	echo "$n"
+}
+usec_now() { local t=$EPOCHREALTIME; echo $((10#${t/./})); }
+b0=$(emul_stat bursts) w0=$(ctxt_switches) u0=$(usec_now)
+nap 4
+w1=$(ctxt_switches) u1=$(usec_now) b1=$(emul_stat bursts)
+# shellcheck disable=SC2017 # the batch is whole samples: RATE/20 rounded up
+batch_us=$(((RATE + 19) / 20 * 1000000 / RATE))
+note "tiltd ran $((w1 - w0)) times in $(((u1 - u0) / 1000)) ms while the chip sent $((b1 - b0)) bursts (batch clock every $((batch_us / 1000)) ms)"
+check_le "tiltd wakes on its batch clock, not per sample" \
+	"$((2 * (u1 - u0) / batch_us + 20))" "$((w1 - w0))"
+
 check_attitude 0 0
 check_eq "alarm off at level" 0 "$(emul_get alarm)"
 
