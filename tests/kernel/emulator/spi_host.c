@@ -187,10 +187,13 @@ static void adxc_period_run(struct adxc_emul *emul, struct spi_message *msg,
 		 * latch_in_burst: a sample (and its DRDY) comes just as the
 		 * burst starts, so the burst brings it, and the DRDY counts
 		 * before the host's read ends: the race a late handler runs.
+		 * The output data rate's grid moves to it, as if the burst had
+		 * begun on a grid point: the next sample is a period away.
 		 */
 		if (emul->env.latch_in_burst) {
 			emul->env.latch_in_burst--;
 			fire = adxc_model_latch(emul, now);
+			rearm = true;
 		}
 		adxc_model_burst(emul, rx, now);
 	} else {

@@ -132,6 +132,14 @@ load_emul() { mod_loaded adxc150x_emul || load_ko "$EMUL_KO" "$@"; }
 # --- emulator -----------------------------------------------------------------
 
 emul_set() { echo "$2" >"$EMUL/$1"; }
+# wait_latched N: until the emulated part has latched N more samples (at most
+# 30 s): its output registers hold the last sample latched, so a changed
+# output shows only after the next latch, which a starved guest may delay.
+wait_latched() {
+	local s0 end=$((SECONDS + 30))
+	s0=$(emul_stat samples)
+	while (($(emul_stat samples) < s0 + $1 && SECONDS < end)); do nap 0.01; done
+}
 emul_get() { rd_file "$EMUL/$1"; }
 # A "key value" line's value from a file.
 kv_get() { # kv_get FILE KEY

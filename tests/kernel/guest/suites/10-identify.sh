@@ -105,8 +105,10 @@ for part in 1501 1500; do
 	for a in $axes gyro_z temp; do
 		check_eq "${ATTR[$a]}_raw = static output" "${STATIC[$a]}" "$(rd "${ATTR[$a]}_raw")"
 	done
-	# The emulator's output changes are seen on the next read: no stale cache.
+	# The part's outputs hold its last latched sample: once it latched one
+	# after the change, the next read shows it (no stale cache in the driver).
 	emul_set accel_x 4321
+	wait_latched 1
 	check_eq "in_accel_x_raw follows the emulator" "4321" "$(rd in_accel_x_raw)"
 	emul_set accel_x "${STATIC[accel_x]}"
 
