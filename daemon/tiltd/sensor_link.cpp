@@ -72,10 +72,9 @@ bool sensor_link::reconnect(const settings &s)
 void sensor_link::started(const settings &s)
 {
 	const auto &info = backend_->info();
-	if (backend_->poll_fd() >= 0 && backend_->batch_interval() > std::chrono::microseconds(0))
-		pacing_ = pacing::batch_clock;
-	else if (backend_->poll_fd() >= 0)
-		pacing_ = pacing::poll_fd;
+	if (backend_->poll_fd() >= 0)
+		pacing_ = backend_->batch_interval() > std::chrono::microseconds(0) ? pacing::batch_clock
+										 : pacing::poll_fd;
 	else if (s.backend == backend_kind::replay && s.replay_paced && info.sample_rate_hz > 0.0)
 		pacing_ = pacing::timer;
 	else

@@ -29,7 +29,6 @@ struct iio_backend::impl {
 	matrix3 mount = identity3;
 	lanes lane;
 	std::size_t batch = 0;
-	std::chrono::microseconds batch_time{};
 	std::ptrdiff_t step = 0;
 	// Samples of the last refill not yet handed over (max_samples was reached).
 	const char *cursor = nullptr;
@@ -86,7 +85,6 @@ void iio_backend::impl::configure()
 	info = describe_sensor(dev, names, opts.uri, lane, rate);
 	info.mount = mount;
 	batch = batch_size(opts.batch, rate);
-	batch_time = batch_duration(batch, rate);
 }
 
 void iio_backend::impl::start()
@@ -165,7 +163,9 @@ const sensor_info &iio_backend::info() const { return impl_->info; }
 int iio_backend::poll_fd() const { return impl_->fd; }
 std::chrono::microseconds iio_backend::batch_interval() const
 {
-	return impl_->buf && !impl_->reader ? impl_->batch_time : std::chrono::microseconds{};
+	const auto &d = *impl_;
+	return d.buf && !d.reader ? batch_duration(d.batch, d.info.sample_rate_hz)
+				  : std::chrono::microseconds{};
 }
 const matrix3 &iio_backend::mount_matrix() const { return impl_->mount; }
 std::uint64_t iio_backend::samples_read() const { return impl_->delivered; }

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <numbers>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <poll.h>
@@ -127,6 +128,17 @@ std::size_t count_entries(const char *dir)
 	for ([[maybe_unused]] const auto &e : std::filesystem::directory_iterator(dir))
 		++n;
 	return n;
+}
+
+// The threads of this process once a joined thread is gone: pthread_join returns
+// when the thread has left its code, and the kernel drops its /proc/self/task
+// entry a moment later, so a count right after the join can still see it.
+// Waits until at most `expected` are left (2 s at most), then counts.
+std::size_t threads_after_join(std::size_t expected)
+{
+	for (int i = 0; i < 200 && count_entries("/proc/self/task") > expected; ++i)
+		std::this_thread::sleep_for(std::chrono::milliseconds(10));
+	return count_entries("/proc/self/task");
 }
 
 // Waits (bounded by the test's ctest timeout, not asserted) until fd is readable.
@@ -439,7 +451,7 @@ TEST_F(IioRead, UnpollableContextReadsThroughTheRefillThread)
 		// Destroyed while the thread blocks in a refill: cancelled and joined.
 	}
 	EXPECT_EQ(fake_iio::stats().cancels, 1);
-	EXPECT_EQ(count_entries("/proc/self/task"), threads);
+	EXPECT_EQ(threads_after_join(threads), threads);
 	EXPECT_EQ(count_entries("/proc/self/fd"), fds);
 }
 
@@ -453,7 +465,7 @@ TEST_F(IioRead, RefillThreadStopsWithAResultPending)
 		ASSERT_TRUE(wait_readable(b.poll_fd()));
 		// Destroyed with a filled buffer nobody took.
 	}
-	EXPECT_EQ(count_entries("/proc/self/task"), threads);
+	EXPECT_EQ(threads_after_join(threads), threads);
 	{
 		iio_backend b(fake_options());
 		fake_iio::queue_refill(level_at(1));
@@ -461,7 +473,7 @@ TEST_F(IioRead, RefillThreadStopsWithAResultPending)
 		EXPECT_EQ(read_all(b).size(), 1u);
 		// Destroyed holding the buffer the thread waits to get back.
 	}
-	EXPECT_EQ(count_entries("/proc/self/task"), threads);
+	EXPECT_EQ(threads_after_join(threads), threads);
 }
 
 TEST_F(IioRead, DeviceLossThroughTheRefillThread)
@@ -473,7 +485,7 @@ TEST_F(IioRead, DeviceLossThroughTheRefillThread)
 	ASSERT_TRUE(wait_readable(b.poll_fd()));
 	EXPECT_EQ(b.read([](const sample &) {}, 100), read_status::device_lost);
 	EXPECT_EQ(b.poll_fd(), -1);
-	EXPECT_EQ(count_entries("/proc/self/task"), threads);
+	EXPECT_EQ(threads_after_join(threads), threads);
 	EXPECT_EQ(fake_iio::stats().buffers_alive, 0);
 
 	EXPECT_TRUE(b.reconnect());

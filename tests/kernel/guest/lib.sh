@@ -136,9 +136,10 @@ emul_set() { echo "$2" >"$EMUL/$1"; }
 # 30 s): its output registers hold the last sample latched, so a changed
 # output shows only after the next latch, which a starved guest may delay.
 wait_latched() {
-	local s0 end=$((SECONDS + 30))
+	local s0
 	s0=$(emul_stat samples)
-	while (($(emul_stat samples) < s0 + $1 && SECONDS < end)); do nap 0.01; done
+	_latched() { [ "$(emul_stat samples)" -ge $((s0 + $1)) ]; }
+	wait_for 30 _latched "$1"
 }
 emul_get() { rd_file "$EMUL/$1"; }
 # A "key value" line's value from a file.
