@@ -5,11 +5,18 @@
 #pragma once
 
 #include <chrono>
+#include <filesystem>
 #include <string>
 
 #include <gpiod.hpp>
 
 namespace tiltd {
+
+// A chip by number, path, name (gpiochipN) or label; throws std::system_error
+// naming it. By label it skips the chips of dev_dir that this user cannot
+// open, as an unprivileged tiltd cannot open every chip of a board.
+[[nodiscard]] gpiod::chip open_gpio_chip(const std::string &spec,
+					 const std::filesystem::path &dev_dir = "/dev");
 
 class gpio_output {
 public:

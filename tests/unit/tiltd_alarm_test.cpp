@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <system_error>
 
 #include "alarm.hpp"
 #include "gpio.hpp"
@@ -57,4 +62,56 @@ TEST(TiltdButton, DebounceRefusesEdgesTooClose)
 	EXPECT_TRUE(accept_press(nanoseconds(0), nanoseconds(0), false, d));
 	EXPECT_FALSE(accept_press(milliseconds(1049), milliseconds(1000), true, d));
 	EXPECT_TRUE(accept_press(milliseconds(1050), milliseconds(1000), true, d));
+}
+
+// A chip by label: a chip that cannot be opened is skipped, not fatal (the
+// lookup of libgpiod 1.6 gave up on the first one, so an unprivileged tiltd
+// on a board with root's chips beside the alarm chip found none). The VM
+// suites open the emulator's real chip by label beside another (72 on arm64).
+class TiltdGpioLookup : public ::testing::Test {
+protected:
+	void SetUp() override
+	{
+		char tmpl[] = "/tmp/tiltd-gpio-XXXXXX";
+		ASSERT_NE(mkdtemp(tmpl), nullptr);
+		dir_ = tmpl;
+	}
+	void TearDown() override { std::filesystem::remove_all(dir_); }
+	std::string message_of(const std::string &spec)
+	{
+		try {
+			(void)open_gpio_chip(spec, dir_);
+		} catch (const std::system_error &e) {
+			return e.what();
+		}
+		return "(opened)";
+	}
+	std::filesystem::path dir_;
+};
+
+TEST_F(TiltdGpioLookup, NoChipWithTheLabelNamesTheLabel)
+{
+	const std::string m = message_of("tilt-alarm-chip");
+	EXPECT_NE(m.find("no GPIO chip labelled 'tilt-alarm-chip' in " + dir_.string()), std::string::npos) << m;
+	EXPECT_EQ(m.find("could not be opened"), std::string::npos) << m;
+}
+
+TEST_F(TiltdGpioLookup, AChipThatCannotBeOpenedIsSkippedAndCounted)
+{
+	// Not character devices: opening them as a chip fails as for root's chip.
+	for (const char *n : {"gpiochip0", "gpiochip2", "null"})
+		std::ofstream(dir_ / n) << "x";
+	const std::string m = message_of("tilt-alarm-chip");
+	EXPECT_NE(m.find("no GPIO chip labelled 'tilt-alarm-chip'"), std::string::npos) << m;
+	EXPECT_NE(m.find("(2 could not be opened, " + (dir_ / "gpiochip0").string() + ": "),
+		  std::string::npos)
+		<< m;
+}
+
+TEST_F(TiltdGpioLookup, ANameOrPathIsOpenedAsSuchNotLookedUpByLabel)
+{
+	std::ofstream(dir_ / "gpiochip7") << "x";
+	EXPECT_THROW((void)open_gpio_chip("gpiochip7", dir_), std::system_error);
+	EXPECT_THROW((void)open_gpio_chip((dir_ / "gpiochip7").string(), dir_), std::system_error);
+	EXPECT_EQ(message_of("gpiochip7").find("labelled"), std::string::npos);
 }
