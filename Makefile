@@ -10,7 +10,8 @@
 #   make test-dbus    tiltd on a private bus, real clients, the system integration files
 #   make test-mqtt    tilt-mqtt through a real mosquitto (plain, TLS), tiltd on a private bus
 #   make test-kernel  the driver's tests inside real kernels under QEMU
-#   make test-kernel-arm64 the driver on arm64 (6.1) under QEMU, probed from a device tree
+#   make test-kernel-arm64 the driver on arm64 (6.1) under QEMU, probed from a device tree,
+#                     tiltd end to end there (root and unprivileged)
 #   make test-kernel-debug the guest suites on a 6.1 built with KASAN, lockdep, kmemleak,
 #                     DEBUG_OBJECTS (built once per machine, cached); not in make test
 #   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); make test: TEST_FUZZ_SECONDS
@@ -25,6 +26,7 @@
 #   make install      DESTDIR=... PREFIX=/usr
 #   make deb          the Debian packages in build-deb/ (ARCH=arm64: cross-built, build-deb-arm64/)
 #   make test-deb     the packages installed: DKMS on this machine, the rest in an mmdebstrap root
+#                     (ARCH=arm64: lintian and the packages' contents)
 #
 # Each target installs only the package sets it uses (scripts/deps.sh): make,
 # make demo and make test-unit need only the userspace set.
@@ -130,9 +132,11 @@ test-kernel: userspace
 	bash tests/kernel/vm/run.sh
 
 # The driver on Debian's arm64 6.1 under qemu-system-aarch64, probed from a
-# device tree (tests/kernel/arm64/); not in make test yet.
+# device tree (tests/kernel/arm64/), with the cross-built tiltd and tiltctl
+# end to end; not in make test yet.
 test-kernel-arm64:
 	@bash scripts/deps.sh kernel arm64vm
+	$(MAKE) --no-print-directory cross-userspace CROSS_TARGETS="tiltd tiltctl"
 	bash tests/kernel/arm64/run.sh
 
 # Every guest suite on Debian's 6.1 source built with KASAN, lockdep, kmemleak
@@ -172,6 +176,8 @@ test-deb:
 # unpacked arm64 sysroot in $(CROSS_BUILD), the modules in $(CROSS_BUILD)/modules/KVER/.
 # armhf is not built.
 CROSS_BUILD ?= build-arm64
+# What cross-userspace builds (empty: everything, the tests included).
+CROSS_TARGETS ?=
 CROSS_ARCH := $(if $(filter command line,$(origin ARCH)),$(ARCH),arm64)
 
 .PHONY: cross cross-userspace test-cross
@@ -183,7 +189,7 @@ cross-userspace:
 	[ -f $(CROSS_BUILD)/CMakeCache.txt ] || \
 		cmake -S . -B $(CROSS_BUILD) -DCMAKE_TOOLCHAIN_FILE=cmake/toolchain-arm64.cmake \
 			-DTILT_SYSROOT=$$sysroot $(CMAKE_FLAGS)
-	cmake --build $(CROSS_BUILD) -j $(JOBS)
+	cmake --build $(CROSS_BUILD) -j $(JOBS) $(if $(CROSS_TARGETS),--target $(CROSS_TARGETS))
 
 cross:
 	@start=$$(date +%s); \

@@ -32,12 +32,11 @@ else
 	tar -C "$root" --exclude='./build' --exclude='./build-*' -cf - . | tar -C "$src" -xf -
 fi
 
-export DEB_BUILD_OPTIONS="nocheck parallel=$jobs"
-cd "$src"
 if [ "$arch" = "$build_arch" ]; then
-	dpkg-buildpackage -us -uc -Pnocheck
+	export DEB_BUILD_OPTIONS="nocheck parallel=$jobs"
+	(cd "$src" && dpkg-buildpackage -us -uc -Pnocheck)
 else
-	dpkg-buildpackage -us -uc -B -a "$arch" -Pcross,nocheck
+	JOBS=$jobs bash "$root/scripts/deb-cross.sh" "$arch" "$src" "$out"
 fi
 cd "$out"
 rm -rf "$src"

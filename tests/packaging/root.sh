@@ -58,15 +58,9 @@ multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
 debs=()
 for p in $OURS; do debs+=("$(ls "$out/${p}_"*"_$arch.deb")"); done
 
-R=$(mktemp -d /var/tmp/tilt-root.XXXXXX)
-cleanup() {
-	mountpoint -q "$R/proc" && umount "$R/proc"
-	rm -rf --one-file-system "$R"
-}
-trap cleanup EXIT
-tar -C "$R" -xf "$tarball"
-mount -t proc proc "$R/proc"
-in_root() { chroot "$R" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LC_ALL=C.UTF-8 "$@"; }
+# shellcheck source=tests/packaging/chroot-lib.sh
+. "$here/chroot-lib.sh"
+unpack_root "$tarball" tilt-root
 
 fail=0
 check() { # check NAME COMMAND...: one line per check, the output kept on failure
@@ -87,33 +81,9 @@ file_list > "$R/tmp/before.list"
 check "dpkg -i tiltd tiltctl libtilt-dev (their Depends met by Debian's packages)" \
 	in_root sh -c 'dpkg -i /tmp/debs/*.deb'
 
-# Where Debian 12's policy and systemd look for each file.
-expected=(
-	"f 755 /usr/sbin/tiltd"
-	"f 755 /usr/bin/tiltctl"
-	"f 644 /lib/systemd/system/tiltd.service"
-	"f 644 /usr/lib/sysusers.d/tiltd.conf"
-	"f 644 /usr/share/dbus-1/system.d/org.tiltd.Tilt1.conf"
-	"f 644 /usr/share/dbus-1/system-services/org.tiltd.Tilt1.service"
-	"f 644 /usr/share/dbus-1/interfaces/org.tiltd.Tilt1.xml"
-	"f 644 /lib/udev/rules.d/60-tiltd.rules"
-	"f 755 /lib/udev/tiltd-sysfs-access"
-	"f 755 /lib/udev/tiltd-gpiochip-label"
-	"f 644 /etc/tiltd/tiltd.conf"
-	"f 644 /usr/share/man/man8/tiltd.8.gz"
-	"f 644 /usr/share/man/man5/tiltd.conf.5.gz"
-	"f 644 /usr/share/man/man1/tiltctl.1.gz"
-	"f 644 /usr/share/bash-completion/completions/tiltctl"
-	"f 644 /usr/share/doc/tiltd/copyright"
-	"f 644 /usr/share/doc/tiltctl/copyright"
-	"f 644 /usr/share/doc/libtilt-dev/copyright"
-	"f 644 /usr/include/tilt/pipeline.hpp"
-	"f 644 /usr/lib/$multiarch/libtilt.a"
-	"f 644 /usr/lib/$multiarch/pkgconfig/tilt.pc"
-	"f 644 /usr/lib/$multiarch/cmake/tilt/tiltConfig.cmake"
-	"f 644 /usr/lib/$multiarch/cmake/tilt/tiltConfigVersion.cmake"
-	"f 644 /usr/lib/$multiarch/cmake/tilt/tiltTargets.cmake"
-)
+# shellcheck source=tests/packaging/files.sh
+. "$here/files.sh"
+expected_files "$multiarch"
 for e in "${expected[@]}"; do
 	read -r type mode path <<<"$e"
 	check "$path ($type, $mode, root:root)" \

@@ -9,6 +9,8 @@
 #   root.sh     tiltd, tiltctl, libtilt-dev in a throwaway mmdebstrap root: the
 #               paths, the user, the enabled unit, systemd-analyze verify, a
 #               program built against libtilt-dev, and a purge that leaves nothing
+#   cross.sh    instead of dkms and root for cross-built packages (make deb
+#               ARCH=arm64), which cannot run here: their contents
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -19,7 +21,9 @@ ls "$out"/*.changes >/dev/null 2>&1 || { echo "test-deb: no packages in $out (ma
 
 start=$(date +%s)
 rc=0
-for t in lintian dkms root; do
+tests="lintian dkms root"
+grep -q "^Architecture:.* $(dpkg --print-architecture)\b" "$out"/*.changes || tests="lintian cross"
+for t in $tests; do
 	t0=$(date +%s)
 	echo "== test-deb: $t"
 	if bash "$here/$t.sh" "$out"; then

@@ -8,8 +8,11 @@
 # the driver probes through its of_match_table.
 #
 # Three boots, each with its own tree:
-#   main   the overlay as it is: the guest suites that do not need tiltd
-#          (tests/kernel/guest/suites/[0-6]*), then suites/65-devicetree.sh
+#   main   the overlay as it is: the driver's guest suites
+#          (tests/kernel/guest/suites/[0-6]*), tiltd end to end as root
+#          (70-tiltd) and unprivileged as installed (72-unprivileged) with
+#          the cross-built tiltd and tiltctl of build-arm64/, then
+#          suites/65-devicetree.sh
 #   alt    another label and mount-matrix and a falling-edge DRDY (fdtput):
 #          65-devicetree checks sysfs and the chip follow the tree
 #   noirq  no interrupts property: the probe fails and says why
@@ -21,7 +24,7 @@
 # Environment: TILT_ARM64_OUT (default build/kernel-arm64), TILT_ARM64_CACHE
 # (default /var/cache/tilt/arm64), TILT_VM_TIMEOUT (s per boot, 2400: a bound
 # against a hang, not a speed target), TILT_ARM64_VARIANTS ("main alt noirq"),
-# TILT_GUEST_SUITES (the main boot's glob, default '[0-6]*').
+# TILT_GUEST_SUITES (the main boot's glob, default '@([0-6]*|70-*|72-*)').
 set -uo pipefail
 
 START=$(date +%s)
@@ -47,6 +50,12 @@ for tool in qemu-system-aarch64 "${CROSS}gcc" "${CROSS}gcc-12" dtc fdtoverlay fd
 	command -v "$tool" >/dev/null || die "$tool is missing: run 'bash scripts/deps.sh kernel arm64'"
 done
 
+# The guest sees the checkout (over 9p) and its own root, nothing else of the
+# host: the modules, tools and results must be under the checkout.
+case $OUT_BASE in
+"$ROOT"/*) ;;
+*) die "TILT_ARM64_OUT=$OUT_BASE is outside the checkout $ROOT, which is all the guest sees" ;;
+esac
 mkdir -p "$OUT_BASE" "$CACHE"
 exec 8>"$OUT_BASE/.lock"
 if ! flock -n 8; then
@@ -68,8 +77,14 @@ APT=(-o APT::Architecture=arm64 -o APT::Architectures::=arm64
 	-o "Dir::State::status=$CACHE/apt/state/status" -o "Dir::Cache=$CACHE/apt/cache"
 	-o APT::Sandbox::User=root -o Debug::NoLocking=1)
 # What the guest's userspace needs: bash and coreutils for the suites, kmod,
-# libiio-utils (iio_info, iio_attr, iio_readdev), util-linux (dmesg, mountpoint).
-ROOT_PKGS="bash dash coreutils grep sed mawk findutils procps util-linux kmod libiio-utils"
+# libiio-utils (iio_info, iio_attr, iio_readdev), util-linux (dmesg, mountpoint,
+# setpriv, unshare); for tiltd end to end (70-tiltd, 72-unprivileged): the
+# libraries the cross-built tiltd and tiltctl link (ARM64_RUNTIME), dbus-daemon,
+# iiod and iproute2 (its loopback), udev and systemd (udevd, udevadm, busctl),
+# gpiod (gpiodetect), libc-bin (getent), base-passwd (/etc/passwd, /etc/group).
+ARM64_RUNTIME="libstdc++6 libsystemd0 libgpiod2 libinih1 zlib1g libiio0"
+ROOT_PKGS="bash dash coreutils grep sed mawk findutils procps util-linux kmod libiio-utils
+$ARM64_RUNTIME dbus-daemon iiod iproute2 udev systemd gpiod libc-bin base-passwd"
 
 exec 9>"$CACHE/.lock"
 flock 9
@@ -93,7 +108,12 @@ ROOTFS=$CACHE/root-$PKGVER
 if [ ! -f "$ROOTFS/.done" ] || [ "$(cat "$ROOTFS/.done")" != "$ROOT_PKGS" ]; then
 	say "preparing the arm64 root for $KVER ($PKGVER)"
 	rm -rf "$ROOTFS" "$CACHE/debs"
-	mkdir -p "$CACHE/debs" "$ROOTFS/opt/kernel"
+	mkdir -p "$CACHE/debs" "$ROOTFS/opt/kernel" "$ROOTFS/usr/bin" "$ROOTFS/usr/sbin" "$ROOTFS/usr/lib"
+	# Merged /usr, as an installed Debian 12 root is (the suites name
+	# /usr/bin/udevadm, which udev ships as /bin/udevadm).
+	ln -s usr/bin "$ROOTFS/bin"
+	ln -s usr/sbin "$ROOTFS/sbin"
+	ln -s usr/lib "$ROOTFS/lib"
 	(cd "$CACHE/debs" && apt-get -qq "${APT[@]}" download \
 		"linux-image-$KVER=$PKGVER" busybox-static >&2) ||
 		die "download of the arm64 kernel $PKGVER failed"
@@ -104,13 +124,17 @@ if [ ! -f "$ROOTFS/.done" ] || [ "$(cat "$ROOTFS/.done")" != "$ROOT_PKGS" ]; the
 		name=${pkg%%_*} ver=${pkg#*_}
 		deb=$(find "$CACHE/apt/cache/archives" -maxdepth 1 -name "${name}_${ver//:/%3a}_*.deb" | head -n1)
 		[ -n "$deb" ] || die "no .deb for $name $ver"
-		dpkg-deb -x "$deb" "$ROOTFS"
+		dpkg-deb --fsys-tarfile "$deb" | tar -C "$ROOTFS" -xf - --keep-directory-symlink ||
+			die "unpacking $deb failed"
 	done
 	dpkg-deb -x "$CACHE/debs/linux-image-${KVER}_${PKGVER//:/%3a}_arm64.deb" "$ROOTFS/opt/kernel"
 	depmod -b "$ROOTFS/opt/kernel" "$KVER"
 	# What the packages' maintainer scripts would have made.
 	[ -e "$ROOTFS/bin/sh" ] || ln -s dash "$ROOTFS/bin/sh"
 	[ -e "$ROOTFS/usr/bin/awk" ] || ln -s mawk "$ROOTFS/usr/bin/awk"
+	for f in passwd group; do
+		[ -e "$ROOTFS/etc/$f" ] || cp "$ROOTFS/usr/share/base-passwd/$f.master" "$ROOTFS/etc/$f"
+	done
 	mkdir -p "$ROOTFS"/{proc,sys,dev,tmp,run,root}
 	echo "$ROOT_PKGS" >"$ROOTFS/.done"
 fi
@@ -136,6 +160,12 @@ MODS=$(TILT_CROSS_OUT="$OUT_BASE/modules" bash "$ROOT/scripts/cross.sh" modules 
 for ko in "$MODS/driver/adxc1500.ko" "$MODS/emulator/adxc150x_emul.ko"; do
 	vm=$(modinfo -F vermagic "$ko" 2>/dev/null)
 	[ "${vm%% *}" = "$KVER" ] || die "$ko is built for '${vm%% *}', the guest runs $KVER"
+done
+# tiltd and tiltctl for 70-tiltd and 72-unprivileged: make test-kernel-arm64
+# cross-builds them (make cross-userspace CROSS_TARGETS="tiltd tiltctl").
+for b in tiltd tiltctl; do
+	readelf -h "$ROOT/build-arm64/bin/$b" 2>/dev/null | grep -q 'Machine:.*AArch64' ||
+		die "no arm64 $b in build-arm64/bin (make cross-userspace CROSS_TARGETS=\"tiltd tiltctl\")"
 done
 mkdir -p "$OUT/tools"
 "${CROSS}gcc" -O2 -Wall -Wextra -Werror -o "$OUT/tools/capture-check" \
@@ -200,7 +230,7 @@ prepare() { # prepare <variant>
 	rm -rf "$res"
 	mkdir -p "$res"
 	suites=65-devicetree
-	[ "$v" = main ] && suites=${TILT_GUEST_SUITES:-[0-6]*}
+	[ "$v" = main ] && suites=${TILT_GUEST_SUITES:-@([0-6]*|70-*|72-*)}
 	{
 		echo "TILT_ROOT='$ROOT'"
 		echo "TILT_KVER='$KVER'"
@@ -291,7 +321,7 @@ for v in $VARIANTS; do
 	boot "$v" &
 	bootpid=$!
 	# Progress: each suite's start and end, every failed check.
-	seen=0
+	shown=0
 	while kill -0 "$bootpid" 2>/dev/null; do
 		sleep 5
 		res=$OUT/results-$v/result.txt
@@ -299,12 +329,12 @@ for v in $VARIANTS; do
 		n=0
 		while IFS= read -r line; do
 			n=$((n + 1))
-			[ "$n" -gt "$seen" ] || continue
+			[ "$n" -gt "$shown" ] || continue
 			case $line in
 			"# "*": start" | "# "*": took "* | "not ok "*) say "[$v] ${line#\# }" ;;
 			esac
 		done <"$res"
-		seen=$n
+		shown=$n
 	done
 	wait "$bootpid"
 done

@@ -1,0 +1,38 @@
+# SPDX-License-Identifier: MIT
+# shellcheck shell=bash
+# Where Debian 12's policy and systemd look for each file of tiltd, tiltctl and
+# libtilt-dev: one table for the installed root (root.sh) and the cross-built
+# packages' contents (cross.sh). Sourced, not run.
+
+# expected_files MULTIARCH: the table into the array `expected`, one
+# "TYPE MODE PATH" per entry (f: regular file, owner root:root).
+expected_files() {
+	local multiarch=$1
+	# shellcheck disable=SC2034 # the caller's array
+	expected=(
+		"f 755 /usr/sbin/tiltd"
+		"f 755 /usr/bin/tiltctl"
+		"f 644 /lib/systemd/system/tiltd.service"
+		"f 644 /usr/lib/sysusers.d/tiltd.conf"
+		"f 644 /usr/share/dbus-1/system.d/org.tiltd.Tilt1.conf"
+		"f 644 /usr/share/dbus-1/system-services/org.tiltd.Tilt1.service"
+		"f 644 /usr/share/dbus-1/interfaces/org.tiltd.Tilt1.xml"
+		"f 644 /lib/udev/rules.d/60-tiltd.rules"
+		"f 755 /lib/udev/tiltd-sysfs-access"
+		"f 755 /lib/udev/tiltd-gpiochip-label"
+		"f 644 /etc/tiltd/tiltd.conf"
+		"f 644 /usr/share/man/man8/tiltd.8.gz"
+		"f 644 /usr/share/man/man5/tiltd.conf.5.gz"
+		"f 644 /usr/share/man/man1/tiltctl.1.gz"
+		"f 644 /usr/share/bash-completion/completions/tiltctl"
+		"f 644 /usr/share/doc/tiltd/copyright"
+		"f 644 /usr/share/doc/tiltctl/copyright"
+		"f 644 /usr/share/doc/libtilt-dev/copyright"
+		"f 644 /usr/include/tilt/pipeline.hpp"
+		"f 644 /usr/lib/$multiarch/libtilt.a"
+		"f 644 /usr/lib/$multiarch/pkgconfig/tilt.pc"
+		"f 644 /usr/lib/$multiarch/cmake/tilt/tiltConfig.cmake"
+		"f 644 /usr/lib/$multiarch/cmake/tilt/tiltConfigVersion.cmake"
+		"f 644 /usr/lib/$multiarch/cmake/tilt/tiltTargets.cmake"
+	)
+}
