@@ -58,8 +58,8 @@ if [ ! -s "$tarball" ]; then
 	mv "$cache/partial-cross.tar" "$tarball"
 fi
 
-# shellcheck source=tests/packaging/chroot-lib.sh
-. "$root/tests/packaging/chroot-lib.sh"
+# shellcheck source=tests/packaging/lib.sh
+. "$root/tests/packaging/lib.sh"
 unpack_root "$tarball" tilt-deb-cross
 name=$(basename "$src")
 mkdir -p "$R/build"

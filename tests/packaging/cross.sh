@@ -3,7 +3,7 @@
 # The cross-built packages (make deb ARCH=arm64) as built: they cannot be
 # installed and run on this machine (no binfmt_misc for the foreign
 # architecture), so their contents are checked instead: the architecture of
-# every package and of every ELF file in it, each file of files.sh at its
+# every package and of every ELF file in it, each file of lib.sh's table at its
 # path with its mode and owner, and the Depends that dpkg-shlibdeps derived
 # from the foreign libraries the binaries link.
 #
@@ -16,12 +16,9 @@ arch=$(sed -n 's/^Architecture: //p' "$(ls "$out"/*.changes)" | tr ' ' '\n' | gr
 multiarch=$(dpkg-architecture -a"$arch" -qDEB_HOST_MULTIARCH 2>/dev/null)
 machine=$(case $arch in arm64) echo AArch64 ;; armhf) echo ARM ;; *) echo "?" ;; esac)
 
+# shellcheck source=tests/packaging/lib.sh
+. "$here/lib.sh"
 fail=0
-check() { # check NAME COMMAND...
-	local name=$1 log
-	shift
-	if log=$("$@" 2>&1); then echo "ok   $name"; else echo "FAIL $name"; echo "$log" | sed 's/^/     /'; fail=1; fi
-}
 
 X=$(mktemp -d)
 trap 'rm -rf "$X"' EXIT
@@ -48,8 +45,6 @@ check "every ELF file is $machine (tiltd, tiltctl)" elf_check
 check "libtilt.a holds $machine objects" bash -c \
 	"cd '$X' && ar x '$X/libtilt-dev/usr/lib/$multiarch/libtilt.a' pipeline.cpp.o && readelf -h pipeline.cpp.o | grep -q 'Machine:[[:space:]]*$machine'"
 
-# shellcheck source=tests/packaging/files.sh
-. "$here/files.sh"
 expected_files "$multiarch"
 # The modes and owners as the package holds them (dpkg-deb -c).
 declare -A contents

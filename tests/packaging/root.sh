@@ -58,16 +58,11 @@ multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
 debs=()
 for p in $OURS; do debs+=("$(ls "$out/${p}_"*"_$arch.deb")"); done
 
-# shellcheck source=tests/packaging/chroot-lib.sh
-. "$here/chroot-lib.sh"
+# shellcheck source=tests/packaging/lib.sh
+. "$here/lib.sh"
 unpack_root "$tarball" tilt-root
 
 fail=0
-check() { # check NAME COMMAND...: one line per check, the output kept on failure
-	local name=$1; shift
-	local log
-	if log=$("$@" 2>&1); then echo "ok   $name"; else echo "FAIL $name"; echo "$log" | sed 's/^/     /'; fail=1; fi
-}
 # Every file, directory and link of the root but the kernel's and the logs.
 file_list() {
 	(cd "$R" && find . -xdev \( -path ./proc -o -path ./sys -o -path ./dev -o -path ./run \
@@ -81,8 +76,6 @@ file_list > "$R/tmp/before.list"
 check "dpkg -i tiltd tiltctl libtilt-dev (their Depends met by Debian's packages)" \
 	in_root sh -c 'dpkg -i /tmp/debs/*.deb'
 
-# shellcheck source=tests/packaging/files.sh
-. "$here/files.sh"
 expected_files "$multiarch"
 for e in "${expected[@]}"; do
 	read -r type mode path <<<"$e"

@@ -1,9 +1,22 @@
 # SPDX-License-Identifier: MIT
 # shellcheck shell=bash
+# What the package checks share (root.sh, cross.sh) and the cross build's
+# throwaway root (scripts/deb-cross.sh): the check line, the table of installed
+# files, and a root unpacked from a cached mmdebstrap tarball. Sourced.
+
+# check NAME COMMAND...: one line per check, the output kept on failure; a
+# failure sets fail=1.
+check() {
+	local name=$1 log
+	shift
+	# shellcheck disable=SC2034 # the caller's verdict
+	if log=$("$@" 2>&1); then echo "ok   $name"; else echo "FAIL $name"; echo "$log" | sed 's/^/     /'; fail=1; fi
+}
+
 # Where Debian 12's policy and systemd look for each file of tiltd, tiltctl and
 # libtilt-dev: one table for the installed root (root.sh) and the cross-built
-# packages' contents (cross.sh). Sourced, not run.
-
+# packages' contents (cross.sh).
+#
 # expected_files MULTIARCH: the table into the array `expected`, one
 # "TYPE MODE PATH" per entry (f: regular file, owner root:root).
 expected_files() {
@@ -36,3 +49,16 @@ expected_files() {
 		"f 644 /usr/lib/$multiarch/cmake/tilt/tiltTargets.cmake"
 	)
 }
+
+# A throwaway root.
+# unpack_root TARBALL NAME: the root in a new directory $R under /var/tmp, with
+# /proc mounted; removed (and /proc unmounted) when the script exits.
+unpack_root() {
+	R=$(mktemp -d "/var/tmp/$2.XXXXXX")
+	trap 'mountpoint -q "$R/proc" && umount "$R/proc"; rm -rf --one-file-system "$R"' EXIT
+	tar -C "$R" -xf "$1"
+	mount -t proc proc "$R/proc"
+}
+
+# in_root CMD...: CMD in the root, with a clean environment.
+in_root() { chroot "$R" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LC_ALL=C.UTF-8 "$@"; }
