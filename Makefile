@@ -4,7 +4,8 @@
 #   make deps         install every Debian package any target needs (idempotent)
 #   make              build userspace into build/bin/ (and the driver, where kernel headers are installed)
 #   make test         unit, D-Bus, sanitizers, reliability, tilt-mqtt, report, fuzz (bounded),
-#                     driver lint, driver in QEMU (6.1, 6.12)
+#                     driver lint, driver in QEMU (6.1, 6.12), the packages; beside them the
+#                     arm64 cross build, its unit tests and the arm64 VM (scripts/test.sh)
 #   make lint-driver  checkpatch --strict, W=1, sparse on 6.1 and 6.12; dt-schema checks
 #   make test-unit    GoogleTest suites and the CLI cases through CTest
 #   make test-dbus    tiltd on a private bus, real clients, the system integration files
@@ -22,7 +23,7 @@
 #   make bench        accuracy Monte Carlo and performance figures (printed, never asserted)
 #   make cross        ARCH=arm64 (the default, the only one): userspace in build-arm64/,
 #                     the driver and the emulator for arm64 6.1 and 6.12, W=1
-#   make test-cross   the arm64 unit tests under qemu-user; not in make test yet
+#   make test-cross   the arm64 unit tests under qemu-user
 #   make install      DESTDIR=... PREFIX=/usr
 #   make deb          the Debian packages in build-deb/ (ARCH=arm64: cross-built, build-deb-arm64/)
 #   make test-deb     the packages installed: DKMS on this machine, the rest in an mmdebstrap root
@@ -44,7 +45,7 @@ ASAN_BUILD   ?= build-asan
 ARCH ?= $(shell dpkg --print-architecture 2>/dev/null)
 DEB_OUT ?= build-deb$(if $(filter-out $(shell dpkg --print-architecture 2>/dev/null),$(ARCH)),-$(ARCH))
 
-.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 test-kernel-debug \
+.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 test-kernel-debug test-fetch \
         lint-driver demo bench install clean fuzz test-sanitize test-mqtt test-reliability test-report deb test-deb
 
 # The driver is built too when this machine already has kernel headers;
@@ -71,23 +72,22 @@ driver:
 	bash scripts/kernels.sh headers >/dev/null
 	$(MAKE) -C driver
 
-# The package sets of the stages below, in one apt run; not `all`: make test
-# installs nothing it does not use (no cross toolchain, no packaging tools).
-TEST_SETS = userspace dbus sanitize mqtt report fuzz kernel
+# The package sets of make test's stages, in one apt run (not `all`: no
+# bench, no debug-kernel build tools).
+TEST_SETS = userspace dbus sanitize mqtt report fuzz kernel cross arm64vm deb
 
+# scripts/test.sh: the stages in three lanes side by side (host, arm64, and the
+# downloads of the later stages), a table of their wall times at the end.
 test:
 	@bash scripts/deps.sh $(TEST_SETS)
-	@start=$$(date +%s); \
-	$(MAKE) --no-print-directory test-unit && \
-	$(MAKE) --no-print-directory test-dbus && \
-	$(MAKE) --no-print-directory test-sanitize && \
-	$(MAKE) --no-print-directory test-reliability && \
-	$(MAKE) --no-print-directory test-mqtt && \
-	$(MAKE) --no-print-directory test-report && \
-	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(TEST_FUZZ_SECONDS) && \
-	$(MAKE) --no-print-directory lint-driver && \
-	$(MAKE) --no-print-directory test-kernel; rc=$$?; \
-	echo "make test: wall time $$(( $$(date +%s) - start )) s"; exit $$rc
+	@TEST_FUZZ_SECONDS=$(TEST_FUZZ_SECONDS) bash scripts/test.sh
+
+# The downloads of make test's later stages, made early: the x86 kernel images
+# (test-kernel) and the arm64 VM's root and kernel (test-kernel-arm64).
+test-fetch:
+	@bash scripts/deps.sh kernel arm64vm
+	bash scripts/kernels.sh images >/dev/null
+	bash tests/kernel/arm64/run.sh --prepare
 
 test-unit: userspace
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -133,7 +133,7 @@ test-kernel: userspace
 
 # The driver on Debian's arm64 6.1 under qemu-system-aarch64, probed from a
 # device tree (tests/kernel/arm64/), with the cross-built tiltd and tiltctl
-# end to end; not in make test yet.
+# end to end.
 test-kernel-arm64:
 	@bash scripts/deps.sh kernel arm64vm
 	$(MAKE) --no-print-directory cross-userspace CROSS_TARGETS="tiltd tiltctl"

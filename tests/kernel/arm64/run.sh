@@ -21,6 +21,9 @@
 # the machine's own apt sources into the cache, shared over 9p like the x86
 # harness shares the host's (tests/kernel/vm/init.sh runs in both).
 #
+# usage: tests/kernel/arm64/run.sh [--prepare]   --prepare: only download and
+# unpack the guest's root and kernel into the cache, boot nothing.
+#
 # Environment: TILT_ARM64_OUT (default build/kernel-arm64), TILT_ARM64_CACHE
 # (default /var/cache/tilt/arm64), TILT_VM_TIMEOUT (s per boot, 2400: a bound
 # against a hang, not a speed target), TILT_ARM64_VARIANTS ("main alt noirq"),
@@ -143,6 +146,11 @@ BUSYBOX_DEB=$(find "$CACHE/debs" -maxdepth 1 -name 'busybox-static_*_arm64.deb' 
 IMAGE=$ROOTFS/opt/kernel/boot/vmlinuz-$KVER
 MODDIR=/opt/kernel/lib/modules/$KVER
 flock -u 9
+# --prepare: only the root and the kernel (make test fetches them early).
+if [ "${1:-}" = --prepare ]; then
+	say "root for $KVER ready in $ROOTFS"
+	exit 0
+fi
 
 # The checkout's path must exist in the guest's root to be mounted there.
 mkdir -p "$ROOTFS$ROOT"
