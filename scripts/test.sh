@@ -3,12 +3,14 @@
 # make test: every stage of the table below, in three lanes that run side by
 # side, each stage a make target; a table of the stages' wall times at the end.
 #
-#   host   on this machine's own architecture, one stage after the other, shown
-#          as it runs
-#   arm64  the cross build (userspace, and the modules for arm64 6.1 and 6.12),
-#          its unit tests under qemu-user, the driver in the arm64 VM
-#   fetch  the downloads of the later stages (the x86 kernel images, the arm64
-#          VM's root), made while the first stages use the processors
+#   host     on this machine's own architecture, one stage after the other,
+#            shown as it runs
+#   release  what a release needs beyond that: the arm64 cross build
+#            (userspace, and the modules for arm64 6.1 and 6.12), its unit tests
+#            under qemu-user, the driver in the arm64 VM, then the Debian
+#            packages built and installed
+#   fetch    the downloads of the later stages (the x86 kernel images, the
+#            arm64 VM's root), made while the first stages use the processors
 #
 # Why lanes: one stage alone leaves much of a 2-core machine idle (the D-Bus
 # and reliability stages wait on timers, the arm64 VM is one vCPU, downloads
@@ -17,8 +19,8 @@
 # (scripts/kernels.sh, scripts/cross.sh, tests/kernel/arm64/run.sh), so a stage
 # that needs a download still in progress waits for it. Within a lane the first
 # failed stage ends the lane; the other lanes go on, and make test fails.
-# The arm64 and fetch lanes write to $TILT_TEST_LOGS/STAGE.log (build/test-logs),
-# shown in full when a stage fails.
+# The release and fetch lanes write to $TILT_TEST_LOGS/STAGE.log
+# (build/test-logs), whose end is shown when a stage fails.
 #
 # usage: scripts/test.sh   (from make test, which has installed the package sets)
 # TILT_TEST_STAGES="unit cross ...": only those stages (a developer's subset;
@@ -45,11 +47,11 @@ host      report         test-report
 host      fuzz           fuzz FUZZ_SECONDS=$fuzz_seconds
 host      lint-driver    lint-driver
 host      kernel         test-kernel
-host      deb            deb
-host      test-deb       test-deb
-arm64     cross          cross
-arm64     test-cross     test-cross
-arm64     kernel-arm64   test-kernel-arm64
+release   cross          cross
+release   test-cross     test-cross
+release   kernel-arm64   test-kernel-arm64
+release   deb            deb
+release   test-deb       test-deb
 "
 
 say() { echo "make test: $*"; }
@@ -83,34 +85,34 @@ run_lane() { # run_lane LANE: its stages in order, until one fails
 
 run_lane fetch &
 fetch_pid=$!
-run_lane arm64 &
-arm64_pid=$!
+run_lane release &
+release_pid=$!
 run_lane host
 host_rc=$?
-[ $host_rc -eq 0 ] || say "the host lane stopped; waiting for the arm64 lane"
-wait "$arm64_pid"
-arm64_rc=$?
+[ $host_rc -eq 0 ] || say "the host lane stopped; waiting for the release lane"
+wait "$release_pid"
+release_rc=$?
 wait "$fetch_pid"
 
 # The table: every stage, its lane, its result and wall time; the log of a
 # failed background stage.
 rc=0
 echo
-say "stage          lane    result   wall time"
+say "stage          lane     result   wall time"
 while read -r lane name _; do
 	[ -n "$name" ] || continue
 	if [ -f "$logs/$name.result" ]; then
 		read -r _ _ src secs <"$logs/$name.result"
 		if [ "$src" -eq 0 ]; then
-			printf 'make test: %-14s %-7s %-8s %5d s\n' "$name" "$lane" passed "$secs"
+			printf 'make test: %-14s %-8s %-8s %5d s\n' "$name" "$lane" passed "$secs"
 		elif [ "$lane" = fetch ]; then
 			# Not a test: the stages that need the download make it themselves.
-			printf 'make test: %-14s %-7s %-8s %5d s\n' "$name" "$lane" warning "$secs"
+			printf 'make test: %-14s %-8s %-8s %5d s\n' "$name" "$lane" warning "$secs"
 			echo "---- $logs/$name.log (last 30 lines): the later stages fetch for themselves"
 			tail -n 30 "$logs/$name.log"
 			echo "----"
 		else
-			printf 'make test: %-14s %-7s %-8s %5d s\n' "$name" "$lane" FAILED "$secs"
+			printf 'make test: %-14s %-8s %-8s %5d s\n' "$name" "$lane" FAILED "$secs"
 			rc=1
 			if [ "$lane" != host ]; then
 				echo "---- $logs/$name.log (last 150 lines)"
@@ -119,13 +121,13 @@ while read -r lane name _; do
 			fi
 		fi
 	elif ! wanted "$name"; then
-		printf 'make test: %-14s %-7s %-8s\n' "$name" "$lane" skipped
+		printf 'make test: %-14s %-8s %-8s\n' "$name" "$lane" skipped
 		rc=1
 	else
-		printf 'make test: %-14s %-7s %-8s\n' "$name" "$lane" "not run"
+		printf 'make test: %-14s %-8s %-8s\n' "$name" "$lane" "not run"
 		rc=1
 	fi
 done <<<"$STAGES"
-[ $host_rc -eq 0 ] && [ $arm64_rc -eq 0 ] || rc=1
+[ $host_rc -eq 0 ] && [ $release_rc -eq 0 ] || rc=1
 say "wall time $(($(date +%s) - start)) s ($([ $rc -eq 0 ] && echo passed || echo FAILED))"
 exit $rc

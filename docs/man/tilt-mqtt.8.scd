@@ -92,8 +92,9 @@ to another broker.
 *username* = _NAME_, *password_file* = _CREDENTIAL_|_PATH_
 	Authentication; no username: none. The password is the first line of the
 	file. A value without a slash names a systemd credential, read from
-	*$CREDENTIALS_DIRECTORY* (the unit loads *mqtt-password* from
-	/etc/tilt-mqtt/password with *LoadCredential=*); with a slash it is a path.
+	*$CREDENTIALS_DIRECTORY* (a drop-in of the unit loads it, for example
+	*LoadCredential=mqtt-password:/etc/tilt-mqtt/password*; see THE UNIT); with
+	a slash it is a path.
 
 *reconnect_delay* = _S_, *reconnect_delay_max* = _S_
 	The backoff between connection attempts. Default: 1, 60.
@@ -106,8 +107,8 @@ to another broker.
 
 *certfile* = _FILE_, *keyfile* = _CREDENTIAL_|_PATH_
 	A client certificate and its key, both or neither. The key, like the
-	password, may be a credential (the unit loads *mqtt-client-key* from
-	/etc/tilt-mqtt/client.key).
+	password, may be a credential (for example
+	*LoadCredential=mqtt-client-key:/etc/tilt-mqtt/client.key*).
 
 ## [publish]
 
@@ -142,10 +143,23 @@ to another broker.
 bad command line, settings, credentials or TLS files; *4* the broker refused
 the username or password.
 
+# THE UNIT
+
+*tilt-mqtt.service* is installed disabled: name the broker in tilt-mqtt.conf,
+then *systemctl enable --now tilt-mqtt*. It names no credentials (systemd 252
+fails a unit whose *LoadCredential=* file is missing); a broker that needs a
+password or a client key gets them from a drop-in, *systemctl edit tilt-mqtt*:
+
+```
+[Service]
+LoadCredential=mqtt-password:/etc/tilt-mqtt/password
+LoadCredential=mqtt-client-key:/etc/tilt-mqtt/client.key
+```
+
 # FILES
 
 _/etc/tilt-mqtt/tilt-mqtt.conf_, _/etc/tilt-mqtt/password_,
-_/etc/tilt-mqtt/client.key_, _/usr/lib/systemd/system/tilt-mqtt.service_
+_/etc/tilt-mqtt/client.key_, _/lib/systemd/system/tilt-mqtt.service_
 
 # SEE ALSO
 

@@ -11,7 +11,6 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 out=$1
-OURS="tiltd tiltctl libtilt-dev"
 arch=$(sed -n 's/^Architecture: //p' "$(ls "$out"/*.changes)" | tr ' ' '\n' | grep -vx source | head -n1)
 multiarch=$(dpkg-architecture -a"$arch" -qDEB_HOST_MULTIARCH 2>/dev/null)
 machine=$(case $arch in arm64) echo AArch64 ;; armhf) echo ARM ;; *) echo "?" ;; esac)
@@ -74,4 +73,6 @@ check "tiltd's Depends: the $arch libraries it links" \
 	depends_check tiltd /usr/sbin/tiltd libc6 libstdc++6 libsystemd0 libgpiod2 libinih1 zlib1g libiio0
 check "tiltctl's Depends: the $arch libraries it links" \
 	depends_check tiltctl /usr/bin/tiltctl libc6 libstdc++6 libsystemd0 zlib1g
+check "tilt-mqtt's Depends: the $arch libraries it links" \
+	depends_check tilt-mqtt /usr/sbin/tilt-mqtt libc6 libstdc++6 libsystemd0 libmosquitto1 libinih1
 exit $fail

@@ -13,8 +13,13 @@ check() {
 	if log=$("$@" 2>&1); then echo "ok   $name"; else echo "FAIL $name"; echo "$log" | sed 's/^/     /'; fail=1; fi
 }
 
-# Where Debian 12's policy and systemd look for each file of tiltd, tiltctl and
-# libtilt-dev: one table for the installed root (root.sh) and the cross-built
+# The binary packages of Architecture: any, which these checks install or
+# unpack (adxc1500-dkms, Architecture: all, has dkms.sh).
+# shellcheck disable=SC2034 # used by the scripts that source this
+OURS="tiltd tiltctl libtilt-dev tilt-mqtt"
+
+# Where Debian 12's policy and systemd look for each file of tiltd, tiltctl,
+# libtilt-dev and tilt-mqtt: one table for the installed root (root.sh) and the cross-built
 # packages' contents (cross.sh).
 #
 # expected_files MULTIARCH: the table into the array `expected`, one
@@ -47,6 +52,11 @@ expected_files() {
 		"f 644 /usr/lib/$multiarch/cmake/tilt/tiltConfig.cmake"
 		"f 644 /usr/lib/$multiarch/cmake/tilt/tiltConfigVersion.cmake"
 		"f 644 /usr/lib/$multiarch/cmake/tilt/tiltTargets.cmake"
+		"f 755 /usr/sbin/tilt-mqtt"
+		"f 644 /lib/systemd/system/tilt-mqtt.service"
+		"f 644 /etc/tilt-mqtt/tilt-mqtt.conf"
+		"f 644 /usr/share/man/man8/tilt-mqtt.8.gz"
+		"f 644 /usr/share/doc/tilt-mqtt/copyright"
 	)
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# tiltd, tiltctl and libtilt-dev installed into a throwaway Debian 12 root.
+# tiltd, tiltctl, libtilt-dev and tilt-mqtt installed into a throwaway Debian 12 root.
 #
 #   tests/packaging/root.sh DEB_OUT      (as root: dpkg and chroot)
 #   tests/packaging/root.sh --base DEB_OUT   only make (or find) the cached root
@@ -18,12 +18,14 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 cache=${TILT_PACKAGING_CACHE:-/var/cache/tilt/packaging}
 
-# What the root holds besides minbase: the tools the checks use, and the
+# What the root holds besides minbase: the tools the checks use (man-db:
+# systemd-analyze verify opens each man: page of a unit's Documentation=), and the
 # packages' own dependencies (their Depends, first alternative), so a run needs
 # no network; a change of those Depends makes a new root.
-TOOLS="systemd dbus udev g++ make cmake pkg-config"
-OURS="tiltd tiltctl libtilt-dev"
+TOOLS="systemd dbus udev man-db g++ make cmake pkg-config"
 arch=$(dpkg --print-architecture)
+# shellcheck source=tests/packaging/lib.sh
+. "$here/lib.sh"
 
 depends_of() { # the packages' Depends, names only, without ours
 	local p
@@ -57,9 +59,6 @@ tarball=$(base_tarball "$out")
 multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
 debs=()
 for p in $OURS; do debs+=("$(ls "$out/${p}_"*"_$arch.deb")"); done
-
-# shellcheck source=tests/packaging/lib.sh
-. "$here/lib.sh"
 unpack_root "$tarball" tilt-root
 
 fail=0
@@ -73,7 +72,7 @@ mkdir -p "$R/tmp/debs"
 cp "${debs[@]}" "$R/tmp/debs/"
 file_list > "$R/tmp/before.list"
 
-check "dpkg -i tiltd tiltctl libtilt-dev (their Depends met by Debian's packages)" \
+check "dpkg -i $OURS (their Depends met by Debian's packages)" \
 	in_root sh -c 'dpkg -i /tmp/debs/*.deb'
 
 expected_files "$multiarch"
@@ -83,7 +82,7 @@ for e in "${expected[@]}"; do
 		test "$(stat -c '%F %a %U:%G' "$R$path" 2>/dev/null)" = "regular file $mode root:root"
 done
 check "nothing in /usr/local, /opt or /usr/lib/systemd/system" \
-	test -z "$(in_root dpkg -L tiltd tiltctl libtilt-dev | grep -E '^(/usr/local|/opt|/usr/lib/systemd/system)/')"
+	test -z "$(in_root dpkg -L $OURS | grep -E '^(/usr/local|/opt|/usr/lib/systemd/system)/')"
 check "/etc/tiltd/tiltd.conf is tiltd's conffile" \
 	bash -c "chroot '$R' dpkg-query -W -f='\${Conffiles}' tiltd | grep -q '^ /etc/tiltd/tiltd.conf [0-9a-f]\{32\}$'"
 check "system user tiltd (nologin, home /var/lib/tiltd)" \
@@ -93,11 +92,17 @@ check "tiltd.service enabled (multi-user.target.wants)" \
 	test "$(readlink "$R/etc/systemd/system/multi-user.target.wants/tiltd.service")" = /lib/systemd/system/tiltd.service
 check "systemctl --root says enabled" test "$(systemctl --root="$R" is-enabled tiltd.service 2>&1)" = enabled
 check "systemd-analyze verify tiltd.service" in_root systemd-analyze verify /lib/systemd/system/tiltd.service
+check "/etc/tilt-mqtt/tilt-mqtt.conf is tilt-mqtt's conffile" \
+	bash -c "chroot '$R' dpkg-query -W -f='\${Conffiles}' tilt-mqtt | grep -q '^ /etc/tilt-mqtt/tilt-mqtt.conf [0-9a-f]\{32\}$'"
+check "tilt-mqtt.service installed disabled (its broker is set first)" \
+	test "$(systemctl --root="$R" is-enabled tilt-mqtt.service 2>&1)" = disabled
+check "systemd-analyze verify tilt-mqtt.service" in_root systemd-analyze verify /lib/systemd/system/tilt-mqtt.service
 check "the programs the udev rules run are installed" \
 	bash -c "grep -v '^#' '$R/lib/udev/rules.d/60-tiltd.rules' | grep -oE '(PROGRAM|RUN\\+)=\"[^ \"]+' | cut -d'\"' -f2 | sort -u |
 		{ n=0; while read -r h; do n=\$((n + 1)); test -x '$R/lib/udev/'\$h || { echo \"missing /lib/udev/\$h\"; exit 1; }; done; [ \$n -gt 0 ]; }"
 check "tiltd --help runs (its libraries resolve)" in_root /usr/sbin/tiltd --help
 check "tiltctl --help runs" in_root /usr/bin/tiltctl --help
+check "tilt-mqtt --help runs" in_root /usr/sbin/tilt-mqtt --help
 
 # Someone else's program against the installed libtilt-dev.
 cp -r "$here/consumer" "$R/tmp/consumer"
@@ -107,7 +112,8 @@ check "find_package(tilt): tilt_consumer builds, links and runs" in_root sh -c \
 	'cd /tmp/consumer && cmake -S . -B build >/dev/null && cmake --build build >/dev/null && ./build/tilt_consumer'
 rm -rf "$R/tmp/consumer"
 
-check "dpkg --purge tiltd tiltctl libtilt-dev" in_root dpkg --purge tiltd tiltctl libtilt-dev
+# shellcheck disable=SC2086 # the package list
+check "dpkg --purge $OURS" in_root dpkg --purge $OURS
 file_list > "$R/tmp/after.list"
 # The user and groups stay (Debian keeps system users): /etc/passwd and the
 # rest change content only, and their backups may appear.

@@ -250,6 +250,9 @@ prepare() { # prepare <variant>
 		echo "TILT_EXTRA_SUITES='$HERE/suites'"
 		echo "TILT_SHARE_CHECKOUT=1"
 		echo "TILT_BUILD='$ROOT/build-arm64'"
+		# 60-lifecycle: 10 unbind/bind and reload cycles here (the 50-cycle
+		# soak runs on both x86 kernels; this boot is about the tree).
+		echo "TILT_LIFECYCLE_CYCLES='${TILT_LIFECYCLE_CYCLES:-10}'"
 	} >"$ir/tilt.env"
 	(cd "$ir" && find . -print0 | cpio --null -o -H newc --quiet | gzip -1) >"$OUT/initrd-$v.gz"
 }

@@ -147,6 +147,7 @@ prepare() { # prepare <tag>
 		# Only when set: the guest's per-suite bound (run-guest.sh, 1200 s).
 		[ -z "${TILT_SUITE_TIMEOUT:-}" ] || echo "TILT_SUITE_TIMEOUT='$TILT_SUITE_TIMEOUT'"
 		[ -z "${TILT_GUEST_SUITE_DIR:-}" ] || echo "TILT_GUEST_SUITE_DIR='$TILT_GUEST_SUITE_DIR'"
+		[ -z "${TILT_LIFECYCLE_CYCLES:-}" ] || echo "TILT_LIFECYCLE_CYCLES='$TILT_LIFECYCLE_CYCLES'"
 		# merge_console below reads results from the serial console
 		echo "TILT_CONSOLE_RESULTS=1"
 	} >"$ir/tilt.env"
