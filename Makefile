@@ -27,7 +27,7 @@
 #   make install      DESTDIR=... PREFIX=/usr
 #   make deb          the Debian packages in build-deb/ (ARCH=arm64: cross-built, build-deb-arm64/)
 #   make test-deb     the packages installed: DKMS on this machine, the rest in an mmdebstrap root
-#                     (ARCH=arm64: lintian and the packages' contents)
+#                     (ARCH=arm64: lintian, the contents, and an arm64 root run through qemu-user)
 #
 # Each target installs only the package sets it uses (scripts/deps.sh): make,
 # make demo and make test-unit need only the userspace set.

@@ -23,8 +23,10 @@
 #   arm64vm    make test-kernel-arm64 (with kernel): the arm64 system emulator,
 #              the cross compiler for the modules, fdtoverlay/fdtput
 #   deb        make deb, make test-deb: the package tools, DKMS and the 6.1
-#              headers it builds for, mmdebstrap for the throwaway root, and
-#              libmosquitto-dev (a Build-Depends: the tilt-mqtt package)
+#              headers it builds for, mmdebstrap for the throwaway root,
+#              libmosquitto-dev (a Build-Depends: the tilt-mqtt package), and for
+#              the arm64 packages' root qemu-user-static and arch-test (which
+#              mmdebstrap needs to make a root of another architecture)
 #
 # Idempotent: only packages that are missing are installed, and they are named.
 # Installing needs root (or sudo); without it the missing packages are listed
@@ -52,7 +54,7 @@ declare -A SETS=(
 	[cross]="crossbuild-essential-arm64 qemu-user-static"
 	[arm64vm]="qemu-system-arm gcc-aarch64-linux-gnu device-tree-compiler debian-archive-keyring"
 	[deb]="dpkg-dev debhelper dh-dkms dkms lintian mmdebstrap linux-headers-amd64
-		libmosquitto-dev"
+		libmosquitto-dev arch-test qemu-user-static"
 )
 
 want=("$@")

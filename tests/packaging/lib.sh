@@ -2,7 +2,8 @@
 # shellcheck shell=bash
 # What the package checks share (root.sh, cross.sh) and the cross build's
 # throwaway root (scripts/deb-cross.sh): the check line, the table of installed
-# files, and a root unpacked from a cached mmdebstrap tarball. Sourced.
+# files, a root unpacked from a cached mmdebstrap tarball, and another
+# architecture's programs run through qemu-user. Sourced.
 
 # check NAME COMMAND...: one line per check, the output kept on failure; a
 # failure sets fail=1.
@@ -60,14 +61,54 @@ expected_files() {
 	)
 }
 
+# at_exit COMMAND: run COMMAND when the script exits, the last registered first.
+_at_exit=()
+_run_at_exit() { local c; for c in "${_at_exit[@]}"; do eval "$c"; done; }
+at_exit() {
+	_at_exit=("$1" "${_at_exit[@]}")
+	trap _run_at_exit EXIT
+}
+
 # A throwaway root.
 # unpack_root TARBALL NAME: the root in a new directory $R under /var/tmp, with
 # /proc mounted; removed (and /proc unmounted) when the script exits.
 unpack_root() {
 	R=$(mktemp -d "/var/tmp/$2.XXXXXX")
-	trap 'mountpoint -q "$R/proc" && umount "$R/proc"; rm -rf --one-file-system "$R"' EXIT
+	# shellcheck disable=SC2016 # expanded at exit
+	at_exit 'mountpoint -q "$R/proc" && umount "$R/proc"; rm -rf --one-file-system "$R"'
 	tar -C "$R" -xf "$1"
 	mount -t proc proc "$R/proc"
+}
+
+# foreign_exec ARCH: from here on this machine runs ARCH's programs, through
+# qemu-user-static and binfmt_misc: mounted if it is not (these machines boot
+# without it), and a handler registered with flag F, so that the interpreter is
+# opened now and also serves inside a chroot. What it mounted or registered is
+# undone at exit; a handler of the same kind already there is used as it is.
+foreign_exec() {
+	local cpu conf magic mask h bf=/proc/sys/fs/binfmt_misc name=tilt-qemu-$1
+	case $1 in
+	arm64) cpu=aarch64 ;;
+	*) echo "foreign_exec: no qemu-user handler for $1" >&2; return 1 ;;
+	esac
+	conf=/usr/lib/binfmt.d/qemu-$cpu.conf
+	if [ ! -x "/usr/bin/qemu-$cpu-static" ] || [ ! -f "$conf" ]; then
+		echo "foreign_exec: qemu-user-static missing (scripts/deps.sh cross)" >&2
+		return 1
+	fi
+	if ! mountpoint -q "$bf"; then
+		mount -t binfmt_misc binfmt_misc "$bf" || return 1
+		at_exit "umount $bf"
+	fi
+	for h in "$bf"/*; do
+		grep -qsx enabled "$h" && grep -qs "^interpreter .*qemu-$cpu" "$h" &&
+			grep -qs '^flags: .*F' "$h" && return 0
+	done
+	magic=$(cut -d: -f5 "$conf")
+	mask=$(cut -d: -f6 "$conf")
+	printf ':%s:M::%s:%s:/usr/bin/qemu-%s-static:F\n' "$name" "$magic" "$mask" "$cpu" >"$bf/register" ||
+		return 1
+	at_exit "echo -1 > $bf/$name"
 }
 
 # in_root CMD...: CMD in the root, with a clean environment.

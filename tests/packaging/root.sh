@@ -23,9 +23,18 @@ cache=${TILT_PACKAGING_CACHE:-/var/cache/tilt/packaging}
 # packages' own dependencies (their Depends, first alternative), so a run needs
 # no network; a change of those Depends makes a new root.
 TOOLS="systemd dbus udev man-db g++ make cmake pkg-config"
-arch=$(dpkg --print-architecture)
 # shellcheck source=tests/packaging/lib.sh
 . "$here/lib.sh"
+out=${1:-}
+[ "$out" != --base ] || out=$2
+# The packages' architecture: this machine's, or another's (make deb ARCH=arm64),
+# whose root is made and run through qemu-user (foreign_exec in lib.sh).
+arch=$(sed -n 's/^Architecture: //p' "$(ls "$out"/*.changes)" | tr ' ' '\n' | grep -vx -e source -e all | head -n1)
+foreign=()
+if [ "$arch" != "$(dpkg --print-architecture)" ]; then
+	foreign_exec "$arch"
+	foreign=(--architectures="$arch")
+fi
 
 depends_of() { # the packages' Depends, names only, without ours
 	local p
@@ -39,13 +48,13 @@ base_tarball() {
 	BASE_PACKAGES="$TOOLS $(depends_of "$1")"
 	mapfile -t sources < <(bash "$here/apt-sources.sh" bookworm)
 	[ ${#sources[@]} -gt 0 ] || { echo "root: no bookworm entry in this machine's apt sources" >&2; return 1; }
-	key=$(printf '%s\n' "${sources[@]}" $BASE_PACKAGES minbase | sha256sum | cut -c1-16)
+	key=$(printf '%s\n' "${sources[@]}" $BASE_PACKAGES minbase "$arch" | sha256sum | cut -c1-16)
 	tarball=$cache/bookworm-minbase-$key.tar
 	if [ ! -s "$tarball" ]; then
 		mkdir -p "$cache"
 		echo "root: making $tarball (once per machine) from: ${sources[*]}" >&2
 		log=$cache/mmdebstrap.log
-		mmdebstrap --verbose --variant=minbase --include="$(echo $BASE_PACKAGES | tr ' ' ,)" \
+		mmdebstrap --verbose --variant=minbase "${foreign[@]}" --include="$(echo $BASE_PACKAGES | tr ' ' ,)" \
 			bookworm "$cache/partial.tar" "${sources[@]}" >"$log" 2>&1 ||
 			{ tail -40 "$log" >&2; echo "root: mmdebstrap failed (all of it in $log)" >&2; return 1; }
 		mv "$cache/partial.tar" "$tarball"
@@ -53,10 +62,9 @@ base_tarball() {
 	echo "$tarball"
 }
 
-if [ "${1:-}" = --base ]; then base_tarball "$2"; exit; fi
-out=$1
+if [ "${1:-}" = --base ]; then base_tarball "$out"; exit; fi
 tarball=$(base_tarball "$out")
-multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
+multiarch=$(dpkg-architecture -a"$arch" -qDEB_HOST_MULTIARCH 2>/dev/null)
 debs=()
 for p in $OURS; do debs+=("$(ls "$out/${p}_"*"_$arch.deb")"); done
 unpack_root "$tarball" tilt-root
@@ -81,6 +89,7 @@ for e in "${expected[@]}"; do
 	check "$path ($type, $mode, root:root)" \
 		test "$(stat -c '%F %a %U:%G' "$R$path" 2>/dev/null)" = "regular file $mode root:root"
 done
+# shellcheck disable=SC2086 # the package list
 check "nothing in /usr/local, /opt or /usr/lib/systemd/system" \
 	test -z "$(in_root dpkg -L $OURS | grep -E '^(/usr/local|/opt|/usr/lib/systemd/system)/')"
 check "/etc/tiltd/tiltd.conf is tiltd's conffile" \

@@ -6,11 +6,12 @@
 #
 #   lintian.sh  lintian on the .changes: no error, no warning (overrides say why)
 #   dkms.sh     adxc1500-dkms on this machine: built and installed for 6.1, purged
-#   root.sh     tiltd, tiltctl, libtilt-dev in a throwaway mmdebstrap root: the
-#               paths, the user, the enabled unit, systemd-analyze verify, a
+#   root.sh     tiltd, tiltctl, libtilt-dev, tilt-mqtt in a throwaway mmdebstrap root: the
+#               paths, the user, the units (tiltd enabled), systemd-analyze verify, a
 #               program built against libtilt-dev, and a purge that leaves nothing
-#   cross.sh    instead of dkms and root for cross-built packages (make deb
-#               ARCH=arm64), which cannot run here: their contents
+#   cross.sh    for cross-built packages (make deb ARCH=arm64) instead of
+#               dkms.sh: their contents as built; root.sh then installs and runs
+#               them in a root of their architecture, through qemu-user
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -22,7 +23,7 @@ ls "$out"/*.changes >/dev/null 2>&1 || { echo "test-deb: no packages in $out (ma
 start=$(date +%s)
 rc=0
 tests="lintian dkms root"
-grep -q "^Architecture:.* $(dpkg --print-architecture)\b" "$out"/*.changes || tests="lintian cross"
+grep -q "^Architecture:.* $(dpkg --print-architecture)\b" "$out"/*.changes || tests="lintian cross root"
 for t in $tests; do
 	t0=$(date +%s)
 	echo "== test-deb: $t"
