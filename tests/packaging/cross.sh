@@ -11,12 +11,11 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 out=$1
-arch=$(sed -n 's/^Architecture: //p' "$(ls "$out"/*.changes)" | tr ' ' '\n' | grep -vx source | head -n1)
-multiarch=$(dpkg-architecture -a"$arch" -qDEB_HOST_MULTIARCH 2>/dev/null)
-machine=$(case $arch in arm64) echo AArch64 ;; armhf) echo ARM ;; *) echo "?" ;; esac)
-
 # shellcheck source=tests/packaging/lib.sh
 . "$here/lib.sh"
+arch=$(changes_arch "$out")
+multiarch=$(dpkg-architecture -a"$arch" -qDEB_HOST_MULTIARCH 2>/dev/null)
+machine=$(case $arch in arm64) echo AArch64 ;; armhf) echo ARM ;; *) echo "?" ;; esac)
 fail=0
 
 X=$(mktemp -d)

@@ -19,6 +19,12 @@ check() {
 # shellcheck disable=SC2034 # used by the scripts that source this
 OURS="tiltd tiltctl libtilt-dev tilt-mqtt"
 
+# changes_arch DEB_OUT: the architecture of the binary packages in DEB_OUT's
+# .changes (not source, not all).
+changes_arch() {
+	sed -n 's/^Architecture: //p' "$(ls "$1"/*.changes)" | tr ' ' '\n' | grep -vx -e source -e all | head -n1
+}
+
 # Where Debian 12's policy and systemd look for each file of tiltd, tiltctl,
 # libtilt-dev and tilt-mqtt: one table for the installed root (root.sh) and the cross-built
 # packages' contents (cross.sh).

@@ -29,7 +29,7 @@ out=${1:-}
 [ "$out" != --base ] || out=$2
 # The packages' architecture: this machine's, or another's (make deb ARCH=arm64),
 # whose root is made and run through qemu-user (foreign_exec in lib.sh).
-arch=$(sed -n 's/^Architecture: //p' "$(ls "$out"/*.changes)" | tr ' ' '\n' | grep -vx -e source -e all | head -n1)
+arch=$(changes_arch "$out")
 foreign=()
 if [ "$arch" != "$(dpkg --print-architecture)" ]; then
 	foreign_exec "$arch"
