@@ -12,7 +12,8 @@
 // errors of the simulation, which is independent of it: the part model draws each
 // term as a truncated Gaussian, the bound assumes only the spec limits. For every
 // procedure — the three above, the simpler ones (zero, flip without temperature
-// compensation) and (b), (c) measured again at the end of the ageing time — it
+// compensation), (b), (c) measured again at the end of the ageing time, and (b),
+// (c) on parts given an ageing offset uniform within ±10 mg per axis — it
 // prints the share of pitch and roll errors within Accuracy (target ≥ 99 %) and
 // median Accuracy / median |error| (target ≤ 2). Printed, never asserted.
 //
@@ -188,7 +189,7 @@ struct outcome {
 };
 
 // One reading of `average_n` samples at a pose. `peak` is added to every sample
-// (per axis, g): the corner's noise at its 6σ peak.
+// (per axis, g): the corner's noise at its 6σ peak, or an ageing offset.
 outcome measure(const part_source &src, std::uint64_t noise, const tilt::calibration &cal,
 		tilt::orientation pose, double temperature, std::size_t average_n,
 		const std::array<double, 3> &peak = {})
@@ -363,12 +364,20 @@ int main(int argc, char **argv)
 	procedure article_aged{"(b) aged: at the end of the ageing time", 100, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
 	procedure best_aged{"(c) aged: at the end of the ageing time", 1000, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
 	article_aged.aged = best_aged.aged = true;
-	procedure *honesty[] = {&uncal, &zero, &flip, &article, &best, &article_aged, &best_aged};
+	// The part model's own ageing drift is small; these rows give each part an
+	// ageing offset as large as the bound's stress-and-ageing term allows (uniform
+	// within ±10 mg per axis, as the service-life bench draws it), after calibration.
+	procedure article_offset{"(b) + ageing offset uniform +-10 mg per axis", 100, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
+	procedure best_offset{"(c) + ageing offset uniform +-10 mg per axis", 1000, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
+	procedure *honesty[] = {&uncal, &zero, &flip, &article, &best, &article_aged, &best_aged,
+				&article_offset, &best_offset};
+	constexpr double ageing_offset_limit = 0.010; // g
 	const auto ageing = std::chrono::duration_cast<std::chrono::nanoseconds>(tilt::error_model{}.ageing_time);
 
 	// The measurement conditions come from their own stream, so they do not
 	// depend on what the parts or the noise draw.
 	tilt::noise_generator conditions(s.seed ^ 0x5bd1e995u);
+	tilt::noise_generator offsets(s.seed ^ 0x27d4eb2fu); // the ageing offsets, apart too
 	for (std::size_t i = 0; i < s.parts; ++i) {
 		const part_source src{s.seed + i, nullptr, s.axes, {}};
 		noise_seeds noise(src.seed);
@@ -379,6 +388,9 @@ int main(int argc, char **argv)
 		const tilt::calibration cal_e = flip_calibration(s, src, noise);
 		part_source old = src;
 		old.age = ageing;
+		std::array<double, 3> offset{};
+		for (std::size_t a = 0; a < s.axes; ++a)
+			offset[a] = offsets.uniform(-ageing_offset_limit, ageing_offset_limit);
 		for (std::size_t k = 0; k < s.measurements; ++k) {
 			const tilt::orientation pose{tilt::degrees(conditions.uniform(-30.0, 30.0)),
 						     tilt::degrees(conditions.uniform(-30.0, 30.0))};
@@ -390,6 +402,10 @@ int main(int argc, char **argv)
 			record(flip, measure(src, noise.next(), cal_e, pose, t, flip.average_n));
 			record(article_aged, measure(old, noise.next(), cal_b, pose, t, article.average_n));
 			record(best_aged, measure(old, noise.next(), cal_c, pose, t, best.average_n));
+			// Noise seeds of their own: the rows above draw what they drew before.
+			const std::uint64_t own = (src.seed ^ 0xa5a5a5a5a5a5a5a5ull) * 1000003ull + 2 * k;
+			record(article_offset, measure(src, own, cal_b, pose, t, article.average_n, offset));
+			record(best_offset, measure(src, own + 1, cal_c, pose, t, best.average_n, offset));
 		}
 	}
 
@@ -485,7 +501,9 @@ int main(int argc, char **argv)
 	std::printf("'covered': pitch and roll errors within Accuracy (target >= %.0f %%); 'both': "
 		    "readings with both within it;\n'ratio': median Accuracy / median |error| (target "
 		    "<= %.0f). The aged rows measure the parts of (b) and (c) at the end\nof their "
-		    "ageing time (the drift's ageing share fully developed, untracked). A Gaussian "
+		    "ageing time (the drift's ageing share fully developed, untracked); the '+ ageing "
+		    "offset'\nrows give each part an offset after calibration as large as the bound's "
+		    "ageing term allows. A Gaussian "
 		    "error's 99 %% bound is\n3.8x its median (2.576 / 0.674), a uniform one's 2.0x: "
 		    "ratio <= 2 with 99 %% coverage needs errors flatter than uniform.\n\n",
 		    coverage_target, ratio_target);

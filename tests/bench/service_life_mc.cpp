@@ -131,12 +131,16 @@ private:
 	std::chrono::nanoseconds time_{};
 };
 
+// The errors of one kind of measurement, and the live Accuracy claimed for each.
 struct errors {
-	std::vector<double> pitch, roll;
-	void add(double p, double r)
+	std::vector<double> pitch, roll, accuracy;
+	std::size_t covered = 0; // pitch and roll errors within their reading's Accuracy
+	void add(double p, double r, double acc)
 	{
 		pitch.push_back(std::fabs(p));
 		roll.push_back(std::fabs(r));
+		accuracy.push_back(acc);
+		covered += (std::fabs(p) <= acc) + (std::fabs(r) <= acc);
 	}
 };
 
@@ -230,8 +234,10 @@ void run_part(const settings &s, unsigned axes, std::size_t index, population &p
 		}
 		const auto a = plain.current_reading();
 		const auto b = corrected.current_reading();
-		pop.without.add(a.pitch.value() - pose.pitch.value(), a.roll.value() - pose.roll.value());
-		pop.with.add(b.pitch.value() - pose.pitch.value(), b.roll.value() - pose.roll.value());
+		pop.without.add(a.pitch.value() - pose.pitch.value(), a.roll.value() - pose.roll.value(),
+				a.accuracy.value());
+		pop.with.add(b.pitch.value() - pose.pitch.value(), b.roll.value() - pose.roll.value(),
+			     b.accuracy.value());
 	}
 	++pop.parts;
 }
@@ -278,6 +284,23 @@ void print_row(const char *what, const errors &e, const char *target)
 		    percentile(e.pitch, 0.99), worst(e.roll), percentile(e.roll, 0.99), w, target);
 }
 
+// The Accuracy against the errors of the same readings, as accuracy_mc.cpp prints
+// it for the end-of-line procedures: here on parts whose ageing offset is as large
+// as the bound's ageing term allows, which the part model's own ageing is not.
+void print_honesty(const char *what, const errors &e)
+{
+	constexpr double coverage_target = 99.0, ratio_target = 2.0;
+	std::vector<double> err = e.pitch;
+	err.insert(err.end(), e.roll.begin(), e.roll.end());
+	const double coverage = err.empty() ? 0.0 : 100.0 * static_cast<double>(e.covered) /
+							   static_cast<double>(err.size());
+	const double acc = percentile(e.accuracy, 0.5), med = percentile(err, 0.5);
+	const double ratio = med > 0.0 ? acc / med : 0.0;
+	std::printf("  %-40s %8.2f%% %7.3f° %7.3f° %6.2f  coverage %s, ratio %s\n", what, coverage,
+		    acc, med, ratio, coverage >= coverage_target ? "met" : "NOT MET",
+		    ratio <= ratio_target ? "met" : "NOT MET");
+}
+
 } // namespace
 
 int main(int argc, char **argv)
@@ -311,6 +334,12 @@ int main(int argc, char **argv)
 	print_row("ADXC1500 (2-axis), calibration alone", pop[1].without, "");
 	print_row("ADXC1500 (2-axis), with offset tracking", pop[1].with,
 		  "(no |a| = 1 g constraint: nothing corrected)");
+	std::printf("\nAccuracy honesty in service (the live Accuracy of each measurement above "
+		    "against its error;\ntargets: covered >= 99 %%, median Accuracy / median |error| "
+		    "<= 2):\n  %-40s %9s %8s %8s %6s\n", "", "covered", "med acc", "med err", "ratio");
+	print_honesty("ADXC1501 (3-axis), calibration alone", pop[0].without);
+	print_honesty("ADXC1501 (3-axis), with offset tracking", pop[0].with);
+	print_honesty("ADXC1500 (2-axis), calibration alone", pop[1].without);
 	const auto &p3 = pop[0];
 	std::printf("\n3-axis tracker at 25 °C: x tracked on %zu/%zu parts, y %zu, z %zu; "
 		    "|ageing offset − correction| median %.2f mg, p99 %.2f mg, max %.2f mg;\n"
