@@ -23,10 +23,12 @@ check() { # check NAME COMMAND...: one line per check, the output kept on failur
 declare -A before=()
 for k in /lib/modules/*; do before[$k]=$(ls -A "$k" | tr '\n' ' '); done
 restore() {
-	local k f
+	local k p f
 	for k in "${!before[@]}"; do
-		for f in $(ls -A "$k"); do
-			case " ${before[$k]} " in *" $f "*) ;; *) case $f in modules.*|updates) rm -rf "${k:?}/$f" ;; esac ;; esac
+		for p in "$k"/modules.* "$k"/updates; do
+			[ -e "$p" ] || continue
+			f=${p##*/}
+			case " ${before[$k]} " in *" $f "*) ;; *) rm -rf "${p:?}" ;; esac
 		done
 	done
 }

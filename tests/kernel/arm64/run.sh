@@ -120,8 +120,10 @@ if [ ! -f "$ROOTFS/.done" ] || [ "$(cat "$ROOTFS/.done")" != "$ROOT_PKGS" ]; the
 	(cd "$CACHE/debs" && apt-get -qq "${APT[@]}" download \
 		"linux-image-$KVER=$PKGVER" busybox-static >&2) ||
 		die "download of the arm64 kernel $PKGVER failed"
+	# shellcheck disable=SC2086 # ROOT_PKGS is a list of package names
 	apt-get -y -qq "${APT[@]}" --no-install-recommends install -d $ROOT_PKGS >&2 ||
 		die "download of the arm64 root packages failed"
+	# shellcheck disable=SC2086 # the same list
 	for pkg in $(apt-get -s -qq "${APT[@]}" --no-install-recommends install $ROOT_PKGS |
 		awk '$1 == "Inst" { print $2 "_" $3 }' | tr -d '()'); do
 		name=${pkg%%_*} ver=${pkg#*_}
