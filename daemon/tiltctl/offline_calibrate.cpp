@@ -43,11 +43,17 @@ void print_summary(const tilt::calibration &cal, const std::vector<tilt::capture
 {
 	if (ctx.json) {
 		nlohmann::json axes = nlohmann::json::object();
-		for (unsigned i = 0; i < cal.accel_axes; ++i)
+		for (unsigned i = 0; i < cal.accel_axes; ++i) {
+			nlohmann::json residuals = nlohmann::json::array();
+			for (const auto &p : cal.residuals[i])
+				residuals.push_back({{"expected_g", p.expected.value()},
+						     {"rms_mg", p.rms.value()}});
 			axes[axis_names[i]] = {{"offset_g", poly_json(cal.axis[i].offset)},
 					       {"gain", poly_json(cal.axis[i].gain)},
 					       {"k2", cal.axis[i].k2},
-					       {"k3", cal.axis[i].k3}};
+					       {"k3", cal.axis[i].k3},
+					       {"residuals", residuals}};
+		}
 		std::vector<double> points;
 		for (const auto &t : cal.temperature_points)
 			points.push_back(t.value());
@@ -89,7 +95,20 @@ void print_summary(const tilt::calibration &cal, const std::vector<tilt::capture
 				    cal.cross_axis[i][2]);
 		std::printf("\n");
 	}
-	std::printf("  residual %.3f mg rms\n", cal.residual_rms.value());
+	// Where the fit left most: the point the Accuracy counts near such a reading.
+	const tilt::residual_point *top = nullptr;
+	unsigned top_axis = 0;
+	for (unsigned i = 0; i < cal.accel_axes; ++i)
+		for (const auto &p : cal.residuals[i])
+			if (!top || p.rms.value() > top->rms.value()) {
+				top = &p;
+				top_axis = i;
+			}
+	std::printf("  residual %.3f mg rms", cal.residual_rms.value());
+	if (top)
+		std::printf("; most at %s = %+.3f g: %.3f mg", axis_names[top_axis],
+			    top->expected.value(), top->rms.value());
+	std::printf("\n");
 	std::printf("written to %s\n", output.c_str());
 }
 

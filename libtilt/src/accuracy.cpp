@@ -166,7 +166,7 @@ std::array<accuracy_terms, 3> accuracy_terms_of(const calibration &cal, const ac
 		} else {
 			t.other_offset = u.add((1.0 - share) * variation);
 		}
-		t.fit_residual = c.calibrated() ? cal.residual_rms : milli_g(0.0);
+		t.fit_residual = c.calibrated() ? c.residual_near(i, in.accel[i]) : milli_g(0.0);
 		gauss += t.fit_residual.value() * t.fit_residual.value();
 
 		double sigma = in.noise_rms[i].value();

@@ -97,6 +97,37 @@ milli_g capture_residual_rms(const calibration &cal, const std::vector<capture_r
 	return milli_g(count ? 1000.0 * std::sqrt(sq / static_cast<double>(count)) : 0.0);
 }
 
+std::array<std::vector<residual_point>, 3> capture_residuals(const calibration &cal,
+							     const std::vector<capture_result> &captures)
+{
+	const unsigned n = std::min(cal.accel_axes, 3u);
+	std::array<std::vector<residual_point>, 3> out{};
+	for (unsigned i = 0; i < n; ++i) {
+		// (expected, r²) per capture, then one rms per expected value.
+		std::vector<std::pair<double, double>> r;
+		for (const auto &c : captures) {
+			const double e = c.where.expected()[i].value();
+			const double d = cal.apply(c.mean, c.temperature)[i].value() - e;
+			r.emplace_back(e, 1e6 * d * d);
+		}
+		std::sort(r.begin(), r.end());
+		for (std::size_t k = 0; k < r.size();) {
+			std::size_t m = k;
+			double sq = 0.0;
+			// Captures at one position (expected values within 1 mg) are one point.
+			while (m < r.size() && r[m].first - r[k].first < 1e-3)
+				sq += r[m++].second;
+			out[i].push_back({g_force(r[k].first),
+					  milli_g(std::sqrt(sq / static_cast<double>(m - k)))});
+			k = m;
+		}
+		// More positions than a file keeps: the axis counts residual_rms.
+		if (out[i].size() > max_residual_points)
+			out[i].clear();
+	}
+	return out;
+}
+
 namespace {
 
 using kind = position::kind;
@@ -492,6 +523,7 @@ calibration calibrate(const std::vector<capture_result> &captures, const calibra
 		fit_linearity_axes(captures, n, cal);
 
 	cal.residual_rms = capture_residual_rms(cal, captures);
+	cal.residuals = capture_residuals(cal, captures);
 	cal.created = options.created.empty() ? now_iso8601() : options.created;
 	return cal;
 }

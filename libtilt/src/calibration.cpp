@@ -1,11 +1,32 @@
 // SPDX-License-Identifier: MIT
 #include "tilt/calibration.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "tilt/error.hpp"
 
 namespace tilt {
+
+milli_g calibration::residual_near(unsigned i, g_force a) const
+{
+	if (i >= residuals.size() || residuals[i].empty())
+		return residual_rms;
+	double sq = 0.0, nearest = 0.0, best = HUGE_VAL;
+	std::size_t n = 0;
+	for (const auto &p : residuals[i]) {
+		const double d = std::fabs(p.expected.value() - a.value());
+		if (d <= residual_window.value()) {
+			sq += p.rms.value() * p.rms.value();
+			++n;
+		}
+		if (d < best) {
+			best = d;
+			nearest = p.rms.value();
+		}
+	}
+	return milli_g(n ? std::sqrt(sq / static_cast<double>(n)) : nearest);
+}
 
 std::array<g_force, 3> calibration::apply(const std::array<g_force, 3> &raw, celsius t) const
 {

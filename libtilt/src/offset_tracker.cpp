@@ -205,10 +205,11 @@ std::array<axis_offset, 3> offset_correction::at(celsius t) const
 			off = (1.0 - lam) * below->axis[k].offset.value() + lam * above->axis[k].offset.value();
 			unc = (1.0 - lam) * below->axis[k].uncertainty.value() +
 			      lam * above->axis[k].uncertainty.value();
-			// Neighbouring bands interpolate freely; a wider gap is distance
-			// from the data.
-			const double half = 0.5 * (below->high.value() - below->low.value());
-			gap = std::max(0.0, std::min(tv - ca, cb - tv) - half);
+			// A band's estimate holds at its centre; between two centres the
+			// offset may move in ways a line does not follow (the part's drift
+			// that no parabola follows varies within a band), so the distance
+			// to the nearer centre is distance from the data, as beyond the ends.
+			gap = std::min(tv - ca, cb - tv);
 		} else {
 			const band_estimate *b = below ? below : above;
 			off = b->axis[k].offset.value();

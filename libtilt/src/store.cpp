@@ -27,7 +27,8 @@ using ordered_json = nlohmann::ordered_json;
 
 constexpr std::array<const char *, 3> axis_names{"x", "y", "z"};
 constexpr std::array<const char *, 3> quadratic_keys{"a", "b", "c"};
-constexpr std::array<const char *, 4> axis_keys{"offset_g", "gain", "k2", "k3"};
+constexpr std::array<const char *, 5> axis_keys{"offset_g", "gain", "k2", "k3", "residuals"};
+constexpr std::array<const char *, 2> residual_keys{"expected_g", "rms_mg"};
 constexpr std::array<const char *, 13> top_keys{
 	"format", "version", "model", "serial", "accel_axes", "steps",
 	"reference_temperature_c", "temperature_points_c", "axes", "cross_axis",
@@ -227,6 +228,33 @@ void validate(const calibration &cal)
 	if (r < 0.0 || r > residual_max)
 		throw out_of_range("residual_rms_mg is " + fmt(r) + " (expected 0…" +
 				   fmt(residual_max) + ")");
+	for (std::size_t i = 0; i < 3; ++i) {
+		const auto &pts = cal.residuals[i];
+		const std::string f = std::string("axes.") + axis_names[i] + ".residuals";
+		if (!pts.empty() && i >= cal.accel_axes)
+			throw out_of_range(f + " given for an axis the part does not have (accel_axes " +
+					   std::to_string(cal.accel_axes) + ")");
+		if (pts.size() > max_residual_points)
+			throw out_of_range(f + " has " + std::to_string(pts.size()) +
+					   " points (expected at most " +
+					   std::to_string(max_residual_points) + ")");
+		for (std::size_t k = 0; k < pts.size(); ++k) {
+			const std::string pk = f + "[" + std::to_string(k) + "]";
+			const double e = pts[k].expected.value(), v = pts[k].rms.value();
+			check_finite(e, pk + ".expected_g");
+			check_finite(v, pk + ".rms_mg");
+			if (std::abs(e) > offset_max)
+				throw out_of_range(pk + ".expected_g is " + fmt(e) +
+						   " (expected |v| <= " + fmt(offset_max) + ")");
+			if (v < 0.0 || v > residual_max)
+				throw out_of_range(pk + ".rms_mg is " + fmt(v) + " (expected 0…" +
+						   fmt(residual_max) + ")");
+			if (k > 0 && !(e > pts[k - 1].expected.value()))
+				throw out_of_range(pk + ".expected_g is " + fmt(e) +
+						   " (expected ascending, above " +
+						   fmt(pts[k - 1].expected.value()) + ")");
+		}
+	}
 }
 
 
@@ -305,6 +333,25 @@ public:
 		}
 	}
 
+	[[nodiscard]] static std::vector<residual_point> residuals(const json &ax, const std::string &path)
+	{
+		const json &a = array(ax, "residuals", path);
+		std::vector<residual_point> out;
+		if (a.size() > max_residual_points)
+			throw store_error(path + "residuals has " + std::to_string(a.size()) +
+					  " points (expected at most " +
+					  std::to_string(max_residual_points) + ")");
+		for (std::size_t k = 0; k < a.size(); ++k) {
+			const std::string p = path + "residuals[" + std::to_string(k) + "].";
+			if (!a[k].is_object())
+				throw store_error(type_error(p.substr(0, p.size() - 1), "an object", a[k]));
+			only_known(a[k], residual_keys, p);
+			out.push_back({g_force(number(a[k], "expected_g", p)),
+				       milli_g(number(a[k], "rms_mg", p))});
+		}
+		return out;
+	}
+
 	[[nodiscard]] static quadratic quad(const json &obj, const char *key, const std::string &path)
 	{
 		const json &q = object(obj, key, path);
@@ -380,8 +427,10 @@ calibration parse_checked(std::string_view text, const std::optional<part_identi
 	const json &ver = reader::field(doc, "version", "");
 	if (!ver.is_number_integer())
 		throw store_error(reader::type_error("version", "an integer", ver));
-	if (ver.get<long long>() != calibration_format_version)
+	const long long version = ver.get<long long>();
+	if (version < calibration_format_oldest || version > calibration_format_version)
 		throw store_error("unsupported version " + escaped_text(ver.dump()) + " (supported: " +
+				  std::to_string(calibration_format_oldest) + "…" +
 				  std::to_string(calibration_format_version) + ")");
 
 	const std::string stored = reader::string(doc, "crc32", "");
@@ -436,6 +485,12 @@ calibration parse_checked(std::string_view text, const std::optional<part_identi
 		cal.axis[i].gain = reader::quad(ax, "gain", p);
 		cal.axis[i].k2 = reader::number(ax, "k2", p);
 		cal.axis[i].k3 = reader::number(ax, "k3", p);
+		if (ax.contains("residuals")) {
+			if (version < 2)
+				throw store_error("unknown field " + tilt::quoted_text(p + "residuals") +
+						  " (not part of format version 1)");
+			cal.residuals[i] = reader::residuals(ax, p);
+		}
 	}
 
 	const json &cross = reader::array(doc, "cross_axis", "");
@@ -471,7 +526,12 @@ std::string to_json_text(const calibration &cal)
 	}
 	ordered_json doc;
 	doc["format"] = calibration_format_tag;
-	doc["version"] = calibration_format_version;
+	// The oldest version that holds the content: a calibration without residual
+	// points is written as version 1 was, byte for byte, so its text, and the
+	// offset tracker's fingerprint of it, stay what they were before version 2.
+	const bool any_residuals = std::any_of(cal.residuals.begin(), cal.residuals.end(),
+					       [](const auto &r) { return !r.empty(); });
+	doc["version"] = any_residuals ? calibration_format_version : calibration_format_oldest;
 	doc["model"] = cal.model;
 	doc["serial"] = cal.serial;
 	doc["accel_axes"] = cal.accel_axes;
@@ -488,6 +548,12 @@ std::string to_json_text(const calibration &cal)
 		ax["gain"] = quadratic_to_json(cal.axis[i].gain);
 		ax["k2"] = cal.axis[i].k2;
 		ax["k3"] = cal.axis[i].k3;
+		if (!cal.residuals[i].empty()) {
+			ordered_json pts = ordered_json::array();
+			for (const auto &r : cal.residuals[i])
+				pts.push_back({{"expected_g", r.expected.value()}, {"rms_mg", r.rms.value()}});
+			ax["residuals"] = pts;
+		}
 		axes[axis_names[i]] = ax;
 	}
 	doc["axes"] = axes;

@@ -131,10 +131,15 @@ case_calibrate() {
 	json_check "auto: six-position with temperature and linearity" \
 		'd["steps"] == "temp-offset+temp-gain+six-position+linearity" and len(d["temperature_points_c"]) == 3 and d["model"] == "adxc1501"' <"$work/out.json"
 	json_check "small residual" 'd["residual_rms_mg"] < 2.0' <"$work/out.json"
+	# Residuals per axis and position: every axis at -1, 0 and +1 g at least,
+	# ascending, each under the 10 mg nonlinearity limit on this part.
+	json_check "residual points per axis and position" \
+		'all({-1.0, 0.0, 1.0} <= {p["expected_g"] for p in d["axes"][a]["residuals"]} and [p["expected_g"] for p in d["axes"][a]["residuals"]] == sorted(p["expected_g"] for p in d["axes"][a]["residuals"]) and all(0 <= p["rms_mg"] < 10 for p in d["axes"][a]["residuals"]) for a in "xyz")' <"$work/out.json"
 	expect_rc 0 "the file is a valid calibration" '"format": "tilt-calibration"' -- cat "$work/cal.json"
+	expect_rc 0 "with residual points it is format version 2" '"version": 2' -- cat "$work/cal.json"
 	tc --json calibrate --method flip "$work"/set/t25_[+-][xyz].csv -o "$work/flip.json" |
 		json_check "flip at one temperature" 'd["steps"] == "flip" and len(d["temperature_points_c"]) == 1'
-	expect_rc 0 "text summary" 'residual .* mg rms' -- tc calibrate "$work"/set/t25_*.csv -o "$work/c2.json"
+	expect_rc 0 "text summary" 'residual .* mg rms; most at [xyz] = [-+][0-9.]* g: [0-9.]* mg' -- tc calibrate "$work"/set/t25_*.csv -o "$work/c2.json"
 
 	# The calibration makes a measurement at a known angle right.
 	tc simulate --seed 5 --pitch 10 --roll 0 --temperature 60 --samples 1000 -o "$work/m.csv"
@@ -258,8 +263,8 @@ case_replay_errors() {
 	tc simulate --seed 9 --pitch 3 --samples 200 -o "$work/m.csv"
 	expect_rc 2 "missing capture" 'nope' -- tc replay "$work/nope.csv"
 	expect_rc 1 "missing calibration" 'nope\.json' -- tc replay "$work/m.csv" -c "$work/nope.json"
-	sed 's/"version": 1/"version": 2/' "$work/cal.json" >"$work/v2.json"
-	expect_rc 1 "other version" 'version' -- tc replay "$work/m.csv" -c "$work/v2.json"
+	sed 's/"version": 2/"version": 3/' "$work/cal.json" >"$work/v3.json"
+	expect_rc 1 "other version" 'version' -- tc replay "$work/m.csv" -c "$work/v3.json"
 	sed '0,/"c": /s/"c": \(-\?\)[0-9]/"c": \19/' "$work/cal.json" >"$work/crc.json"
 	cmp -s "$work/cal.json" "$work/crc.json" && fail "corruption did not change the file"
 	expect_rc 1 "corrupt calibration" 'checksum' -- tc replay "$work/m.csv" -c "$work/crc.json"

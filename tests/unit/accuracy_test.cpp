@@ -112,6 +112,37 @@ TEST(Accuracy, ArticleCalibrationAtAmbient)
 	EXPECT_NEAR(l.axis[0].gaussian.value(), std::sqrt(0.41), 1e-9);
 }
 
+TEST(Accuracy, TheFitResidualIsTheOneNearTheReading)
+{
+	// Residual points per axis: x left 12 mg at ±1 g (where a linearity term fitted
+	// within ±30° is extrapolated) and 0.3/0.4 mg at 0 and 0.5 g; z 0.2 mg at 1 g.
+	// At level x reads 0 g: within 0.25 g only the 0 g point, 0.3 mg; z reads 1 g:
+	// its 1 g point, 0.2 mg; y has no points: residual_rms, 5 mg.
+	auto lin = flip_at({-40, 25, 85});
+	lin.steps |= step_linearity;
+	lin.residual_rms = milli_g(5.0);
+	lin.residuals[0] = {{g_force(-1.0), milli_g(12.0)}, {g_force(0.0), milli_g(0.3)},
+			    {g_force(0.5), milli_g(0.4)}, {g_force(1.0), milli_g(12.0)}};
+	lin.residuals[2] = {{g_force(1.0), milli_g(0.2)}};
+	const auto l = estimate_accuracy(lin, level(4, 100));
+	EXPECT_NEAR(l.axis[0].fit_residual.value(), 0.3, 1e-12);
+	EXPECT_NEAR(l.axis[1].fit_residual.value(), 5.0, 1e-12);
+	EXPECT_NEAR(l.axis[2].fit_residual.value(), 0.2, 1e-12);
+	// x variance: 101/3 (temperature-free: the 10 mg stress and ageing) + noise
+	// 0.16 + residual 0.09.
+	EXPECT_NEAR(l.axis[0].combined.value(), std::sqrt(101.0 / 3.0 + 0.25), 1e-9);
+	// At x = 0.2 g only the 0 g point is within 0.25 g (the 0.5 g one is 0.3 g
+	// away); at 0.25 g both are: rms √((0.09 + 0.16) / 2); at 0.3 g only 0.5 g's.
+	EXPECT_NEAR(lin.residual_near(0, g_force(0.2)).value(), 0.3, 1e-12);
+	EXPECT_NEAR(lin.residual_near(0, g_force(0.25)).value(), std::sqrt(0.125), 1e-12);
+	EXPECT_NEAR(lin.residual_near(0, g_force(0.3)).value(), 0.4, 1e-12);
+	// Beyond every window: the nearest point's (x at 1.4 g: the 1 g point).
+	EXPECT_NEAR(lin.residual_near(0, g_force(1.4)).value(), 12.0, 1e-12);
+	// An axis without points, and one beyond the array: residual_rms.
+	EXPECT_NEAR(lin.residual_near(1, g_force(0.0)).value(), 5.0, 1e-12);
+	EXPECT_NEAR(lin.residual_near(7, g_force(0.0)).value(), 5.0, 1e-12);
+}
+
 TEST(Accuracy, TemperatureDriftFraction)
 {
 	// One point at 25 °C, no compensation: d / 80, at most 1.

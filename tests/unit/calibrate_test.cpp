@@ -88,6 +88,46 @@ TEST(Calibrate, SixPositionWithTemperatureAndLinearityRecoversTheWholePart)
 	EXPECT_LT(worst_mg(cal, part, 3, {-40, 0, 25, 50, 85}), 1.0);
 	EXPECT_LT(cal.residual_rms.value(), 0.5);
 	EXPECT_GT(cal.residual_rms.value(), 0.0);
+	// One residual point per position each axis saw: x at −1, −0.866, −0.5, 0,
+	// 0.5, 0.866 and +1 g (the angles and the flips); each under 1 mg here.
+	ASSERT_EQ(cal.residuals[0].size(), 7u);
+	for (const auto &ax : cal.residuals)
+		for (const auto &p : ax)
+			EXPECT_LT(p.rms.value(), 1.0) << p.expected.value();
+}
+
+TEST(Calibrate, ResidualsAreKeptPerAxisAndPosition)
+{
+	// An identity calibration of a part whose means are known: the residual of
+	// each capture is its mean minus the position's expected value.
+	auto at = [](const char *where, double x, double y, double z) {
+		capture_result c;
+		c.where = parse_position(where);
+		c.mean = {g_force(x), g_force(y), g_force(z)};
+		return c;
+	};
+	calibration cal;
+	cal.steps = step_zero;
+	const std::vector<capture_result> caps{
+		at("+x", 1.003, 0.0, 0.0),   at("+x", 1.004, 0.0, 0.0), // x at +1 g: 3 and 4 mg
+		at("level", 0.001, 0.0, 0.9995), // x 1 mg at 0 g; z −0.5 mg at 1 g
+		at("-x", -1.002, 0.0, 0.0),  // x 2 mg at −1 g
+	};
+	const auto r = capture_residuals(cal, caps);
+	ASSERT_EQ(r[0].size(), 3u); // −1, 0, +1 g
+	EXPECT_EQ(r[0][0].expected.value(), -1.0);
+	EXPECT_NEAR(r[0][0].rms.value(), 2.0, 1e-9);
+	EXPECT_EQ(r[0][1].expected.value(), 0.0);
+	EXPECT_NEAR(r[0][1].rms.value(), 1.0, 1e-9);
+	EXPECT_NEAR(r[0][2].rms.value(), std::sqrt((9.0 + 16.0) / 2.0), 1e-9);
+	// z was 0 g in the ±x captures and 1 g at level: two points.
+	ASSERT_EQ(r[2].size(), 2u);
+	EXPECT_NEAR(r[2][0].rms.value(), 0.0, 1e-9);
+	EXPECT_EQ(r[2][1].expected.value(), 1.0);
+	EXPECT_NEAR(r[2][1].rms.value(), 0.5, 1e-9);
+	// The pooled figure is the rms of all twelve axis residuals.
+	EXPECT_NEAR(capture_residual_rms(cal, caps).value(),
+		    std::sqrt((9.0 + 16.0 + 1.0 + 0.25 + 4.0) / 12.0), 1e-9);
 }
 
 TEST(Calibrate, RollCapturesFitTheLinearityOfY)

@@ -189,6 +189,11 @@ TEST(OffsetTracker, BandsAreInterpolatedAndHeldBeyondTheData)
 	EXPECT_NEAR(mg(far.offset), -5.0, 0.3);
 	const double near_u = t.at(celsius(45.0))[0].uncertainty.value();
 	EXPECT_NEAR(far.uncertainty.value(), std::min(10.0, near_u + 0.2 * 40.0), 1e-9);
+	// Between the centres the uncertainty is interpolated and grows, at 0.2 mg
+	// per °C, with the distance to the nearer centre: 5 °C at 30 °C, 10 at 35 °C.
+	const double u25 = t.at(celsius(25.0))[0].uncertainty.value();
+	EXPECT_NEAR(t.at(celsius(30.0))[0].uncertainty.value(), 0.75 * u25 + 0.25 * near_u + 1.0, 1e-9);
+	EXPECT_NEAR(t.at(celsius(35.0))[0].uncertainty.value(), 0.5 * u25 + 0.5 * near_u + 2.0, 1e-9);
 }
 
 TEST(OffsetTracker, OldPeriodsLeaveABandThatIsFull)

@@ -20,6 +20,7 @@
 
 #include "temp_dir.hpp"
 #include "tilt/error.hpp"
+#include "tilt/offset_tracker_store.hpp"
 #include "tilt/store.hpp"
 
 using namespace tilt;
@@ -47,6 +48,9 @@ calibration sample_calibration()
 	c.cross_axis[0][1] = 0.0021;
 	c.cross_axis[2][0] = -0.0009;
 	c.residual_rms = milli_g(0.42);
+	c.residuals[0] = {{g_force(-1.0), milli_g(0.5)}, {g_force(0.0), milli_g(0.1)},
+			  {g_force(1.0), milli_g(0.4)}};
+	c.residuals[2] = {{g_force(1.0), milli_g(0.05)}};
 	c.created = "2024-05-01T12:00:00Z";
 	return c;
 }
@@ -119,11 +123,15 @@ TEST(Store, FileLayoutIsTheDocumentedOne)
 	const auto j = nlohmann::ordered_json::parse(to_json_text(sample_calibration()));
 	EXPECT_EQ(j.begin().key(), "format");
 	EXPECT_EQ(j["format"], "tilt-calibration");
-	EXPECT_EQ(j["version"], 1);
+	EXPECT_EQ(j["version"], 2);
 	EXPECT_EQ(j["steps"], "temp-offset+temp-gain+six-position+linearity");
 	EXPECT_EQ(j["axes"]["x"]["gain"]["c"], 1.0273);
 	EXPECT_EQ(j["cross_axis"][0][1], 0.0021);
 	EXPECT_EQ(j["residual_rms_mg"], 0.42);
+	EXPECT_EQ(j["axes"]["x"]["residuals"][2]["expected_g"], 1.0);
+	EXPECT_EQ(j["axes"]["x"]["residuals"][2]["rms_mg"], 0.4);
+	EXPECT_FALSE(j["axes"]["y"].contains("residuals")); // none: not written
+	EXPECT_EQ(j["axes"]["z"]["residuals"].size(), 1u);
 	EXPECT_EQ(j["crc32"].get<std::string>().size(), 8u);
 	EXPECT_EQ((--j.end()).key(), "crc32");
 }
@@ -169,8 +177,10 @@ TEST(Store, FormatVersionAndChecksumAreChecked)
 		    HasSubstr("wrong format tag: expected \"format\": \"tilt-calibration\", found \"tilt-capture\""));
 	EXPECT_THAT(refusal(edited([](auto &j) { j.erase("format"); })),
 		    HasSubstr("wrong format tag"));
-	EXPECT_THAT(refusal(edited([](auto &j) { j["version"] = 2; })),
-		    HasSubstr("unsupported version 2 (supported: 1)"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["version"] = 3; })),
+		    HasSubstr("unsupported version 3 (supported: 1…2)"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["version"] = 0; })),
+		    HasSubstr("unsupported version 0"));
 
 	// A changed value without a new checksum: damage or a hand edit.
 	std::string text = to_json_text(sample_calibration());
@@ -256,6 +266,69 @@ TEST(Store, IncompleteFilesNameTheField)
 		    HasSubstr("'accel_axes' must be an integer, found number"));
 	EXPECT_THAT(refusal(edited([](auto &j) { j["magic"] = 1; })),
 		    HasSubstr("unknown field 'magic'"));
+}
+
+TEST(Store, VersionOneFilesAreReadWithoutResidualPoints)
+{
+	// A file written before the residual points: version 1, none per axis; it
+	// loads as it did, and the accuracy counts its residual_rms everywhere.
+	const std::string v1 = edited([](auto &j) {
+		j["version"] = 1;
+		for (const char *a : {"x", "y", "z"})
+			j["axes"][a].erase("residuals");
+	});
+	calibration expected = sample_calibration();
+	expected.residuals = {};
+	EXPECT_EQ(from_json_text(v1), expected);
+	EXPECT_NEAR(from_json_text(v1).residual_near(0, g_force(0.0)).value(), 0.42, 1e-12);
+	// Written back, it is a version 1 file again, with the same content and checksum.
+	const std::string again = to_json_text(from_json_text(v1));
+	EXPECT_EQ(nlohmann::json::parse(again)["version"], 1);
+	EXPECT_EQ(nlohmann::json::parse(again), nlohmann::json::parse(v1));
+	// Byte for byte what the writer made before version 2: the CRC-32 of the text
+	// the version 1 writer produced for this calibration (4a19733e, its "crc32"
+	// field a02916a3). The offset tracker is bound to a calibration by that CRC,
+	// so a tracker's state survives the upgrade.
+	EXPECT_EQ(calibration_fingerprint(expected), "4a19733e");
+	EXPECT_EQ(nlohmann::json::parse(again)["crc32"], "a02916a3");
+	// The points are not part of version 1.
+	EXPECT_THAT(refusal(edited([](auto &j) { j["version"] = 1; })),
+		    HasSubstr("unknown field 'axes.x.residuals' (not part of format version 1)"));
+}
+
+TEST(Store, BadResidualPointsAreRefused)
+{
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["residuals"] = 1; })),
+		    HasSubstr("field 'axes.x.residuals' must be an array, found number"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["residuals"][0] = 1; })),
+		    HasSubstr("field 'axes.x.residuals[0]' must be an object, found number"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["residuals"][0].erase("rms_mg"); })),
+		    HasSubstr("field 'axes.x.residuals[0].rms_mg' is missing"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["residuals"][0]["n"] = 3; })),
+		    HasSubstr("unknown field 'axes.x.residuals[0].n'"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["residuals"][1]["rms_mg"] = -0.1; })),
+		    HasSubstr("axes.x.residuals[1].rms_mg is -0.1 (expected 0…1000)"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["residuals"][1]["expected_g"] = 3.0; })),
+		    HasSubstr("axes.x.residuals[1].expected_g is 3 (expected |v| <= 2)"));
+	EXPECT_THAT(refusal(edited([](auto &j) { j["axes"]["x"]["residuals"][1]["expected_g"] = -1.0; })),
+		    HasSubstr("axes.x.residuals[1].expected_g is -1 (expected ascending, above -1)"));
+	calibration two_axis;
+	two_axis.model = "adxc1500";
+	two_axis.accel_axes = 2;
+	two_axis.residuals[2] = {{g_force(1.0), milli_g(0.1)}};
+	try {
+		(void)to_json_text(two_axis);
+		FAIL() << "a residual of an axis the part lacks was stored";
+	} catch (const store_error &e) {
+		EXPECT_THAT(e.what(), HasSubstr("axes.z.residuals given for an axis the part does "
+						"not have (accel_axes 2)"));
+	}
+	EXPECT_THAT(refusal(edited([](auto &j) {
+			    auto &r = j["axes"]["y"]["residuals"];
+			    for (int k = 0; k < 257; ++k)
+				    r.push_back({{"expected_g", k / 200.0}, {"rms_mg", 0.1}});
+		    })),
+		    HasSubstr("axes.y.residuals has 257 points (expected at most 256)"));
 }
 
 TEST(Store, ValuesOutOfRangeAreRefused)

@@ -26,8 +26,10 @@
 //   other offset   uniform ±(1 − share)·V (stress, ageing: 10 mg), or, when the
 //                  in-service offset tracker follows the axis, its standard
 //                  uncertainty instead
-//   fit residual   the calibration's residual_rms (already an rms: a standard
-//                  uncertainty, Gaussian)
+//   fit residual   what the calibration left of its captures near this reading:
+//                  the rms of the axis' residual points within ±0.25 g of a_i
+//                  (calibration::residual_near; residual_rms for a file without
+//                  them), already an rms: a standard uncertainty, Gaussian
 //   noise          σ_i / √n, σ_i the per-sample rms measured now (the part's
 //                  specified noise when fewer than min_noise_samples are averaged,
 //                  too few to measure it), Gaussian

@@ -65,4 +65,9 @@ cluster_temperatures(const std::vector<capture_result> &captures, celsius tolera
 [[nodiscard]] milli_g capture_residual_rms(const calibration &cal,
 					   const std::vector<capture_result> &captures);
 
+// The same residuals per axis and expected value (calibration::residuals): one
+// point per position the captures held, ordered by expected value.
+[[nodiscard]] std::array<std::vector<residual_point>, 3>
+capture_residuals(const calibration &cal, const std::vector<capture_result> &captures);
+
 } // namespace tilt

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,6 +48,19 @@ enum calibration_step : std::uint32_t {
 	step_linearity = 1u << 5,     // nonlinearity fitted from known angles
 };
 
+// What a calibration left of its captures on one axis at one expected value
+// (calibrated mean − expected): the rms over the captures with that value.
+struct residual_point {
+	g_force expected{0.0};
+	milli_g rms{0.0};
+	friend constexpr bool operator==(const residual_point &, const residual_point &) = default;
+};
+
+// A reading within this distance of a residual point counts that point's residual.
+inline constexpr g_force residual_window{0.25};
+// Per axis, at most (one per position captured); more are not kept.
+inline constexpr std::size_t max_residual_points = 256;
+
 using matrix3 = std::array<std::array<double, 3>, 3>;
 inline constexpr matrix3 identity3{{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
 
@@ -66,9 +80,19 @@ struct calibration {
 	// RMS of the fit residuals of the captures (mg): what the calibration could not
 	// explain, an input to the accuracy estimate.
 	milli_g residual_rms{0.0};
+	// The same residuals per axis and expected value, ordered by expected value:
+	// a fit leaves different residuals in different places (a linearity term
+	// fitted within the angle captures' span is extrapolated to ±1 g), and a
+	// reading sees those near it. Empty in a file written before they were kept.
+	std::array<std::vector<residual_point>, 3> residuals{};
 	std::string created; // ISO 8601 UTC time of computation
 
 	[[nodiscard]] bool calibrated() const { return steps != 0; }
+
+	// The fit residual for a reading of `a` on axis i: the rms of the points
+	// within residual_window of a, or of the nearest point when none is;
+	// residual_rms when the axis has no points.
+	[[nodiscard]] milli_g residual_near(unsigned i, g_force a) const;
 
 	// Correct one accelerometer vector measured at temperature t. Axes beyond
 	// accel_axes are returned as 0 g. Pure, no allocation: the hot path.

@@ -36,8 +36,10 @@
 // band). Each band keeps its newest `max_periods_per_band` periods (older ones
 // are dropped, so an offset that keeps ageing is followed). Between the centres
 // of two bands whose axis is observable the correction is interpolated linearly;
-// beyond the outermost observable band it is held, its uncertainty growing by
-// `extrapolation_growth` per °C up to the limit.
+// beyond the outermost observable band it is held. Its uncertainty grows by
+// `extrapolation_growth` per °C of distance from the nearest band centre, up to
+// the limit: between two centres too, since the offset may move within a band in
+// ways a line does not follow (a band's estimate is what its periods saw there).
 //
 // A 2-axis part (ADXC1500) has no |a| = 1 constraint: its z is reconstructed from
 // x and y assuming |a| = 1, so any x/y offset is consistent with some z. The
@@ -76,7 +78,7 @@ struct offset_tracker_config {
 	std::size_t min_periods = 8;         // per band, before any axis is estimated
 	double min_spread = 0.0027;          // sin²(3°): orientation spread an axis needs
 	double max_sigma_ratio = 0.3;        // posterior σ / prior σ an axis needs
-	double extrapolation_growth_mg_per_c = 0.2; // uncertainty (3σ) growth beyond the data
+	double extrapolation_growth_mg_per_c = 0.2; // uncertainty (3σ) growth away from the data
 	std::uint64_t min_samples = 1000;    // a shorter period is not used
 };
 

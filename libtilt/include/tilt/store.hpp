@@ -4,15 +4,21 @@
 // is refused with a tilt::store_error saying exactly what is wrong; it is never used
 // silently.
 //
-// Format (version 1), keys in this order on disk, "crc32" last:
+// Format (version 2), keys in this order on disk, "crc32" last:
 //   {
-//     "format": "tilt-calibration", "version": 1,
+//     "format": "tilt-calibration", "version": 2,
 //     "model": "adxc1501", "serial": "1234", "accel_axes": 3,  ("" : unknown)
 //     "steps": "flip+temp-offset",              (names of steps_to_string)
 //     "reference_temperature_c": 25.0,
 //     "temperature_points_c": [-40.0, 25.0, 105.0],
 //     "axes": { "x": { "offset_g": {"a":…,"b":…,"c":…}, "gain": {"a":…,"b":…,"c":…},
-//                      "k2": …, "k3": … }, "y": {…}, "z": {…} },
+//                      "k2": …, "k3": …,
+//                      "residuals": [{"expected_g": -1.0, "rms_mg": 0.3}, …] },
+//              "y": {…}, "z": {…} },
+//       ("residuals": calibration::residuals, ascending expected_g, only when the
+//        axis has any. Version 1 has none; a calibration without any is written
+//        as version 1, byte for byte as before version 2, so existing files and
+//        the offset tracker's fingerprint of them do not change)
 //     "cross_axis": [[…,…,…],[…,…,…],[…,…,…]],
 //     "residual_rms_mg": 0.4,
 //     "created": "2024-05-01T12:00:00Z",
@@ -35,7 +41,8 @@
 namespace tilt {
 
 inline constexpr std::string_view calibration_format_tag = "tilt-calibration";
-inline constexpr int calibration_format_version = 1;
+inline constexpr int calibration_format_version = 2; // the newest; 1 and 2 are read
+inline constexpr int calibration_format_oldest = 1;  // written when it holds the content
 // A calibration is about 2 KiB; a larger file is refused unread (1 MiB).
 inline constexpr std::size_t max_calibration_bytes = std::size_t{1} << 20;
 
