@@ -336,11 +336,7 @@ public:
 	[[nodiscard]] static std::vector<residual_point> residuals(const json &ax, const std::string &path)
 	{
 		const json &a = array(ax, "residuals", path);
-		std::vector<residual_point> out;
-		if (a.size() > max_residual_points)
-			throw store_error(path + "residuals has " + std::to_string(a.size()) +
-					  " points (expected at most " +
-					  std::to_string(max_residual_points) + ")");
+		std::vector<residual_point> out; // how many: validate(), the file is at most 1 MiB
 		for (std::size_t k = 0; k < a.size(); ++k) {
 			const std::string p = path + "residuals[" + std::to_string(k) + "].";
 			if (!a[k].is_object())
