@@ -14,7 +14,8 @@
 #   make test-kernel-arm64 the driver on arm64 (6.1) under QEMU, probed from a device tree,
 #                     tiltd end to end there (root and unprivileged)
 #   make test-kernel-debug the guest suites on a 6.1 built with KASAN, lockdep, kmemleak,
-#                     DEBUG_OBJECTS (built once per machine, cached); not in make test
+#                     DEBUG_OBJECTS (built once per machine, cached); make test runs
+#                     DEBUG_SUITES on it where it is cached (test-kernel-debug-cached)
 #   make fuzz         libFuzzer harnesses (clang, ASan+UBSan), FUZZ_SECONDS each (60); make test: TEST_FUZZ_SECONDS
 #   make test-sanitize unit + D-Bus tests under ASan+UBSan (build-asan/); tiltd under valgrind
 #   make test-reliability kill -9 inside every atomic write (1000x), full and read-only state dirs
@@ -45,7 +46,7 @@ ASAN_BUILD   ?= build-asan
 ARCH ?= $(shell dpkg --print-architecture 2>/dev/null)
 DEB_OUT ?= build-deb$(if $(filter-out $(shell dpkg --print-architecture 2>/dev/null),$(ARCH)),-$(ARCH))
 
-.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 test-kernel-debug test-fetch \
+.PHONY: all deps configure userspace driver test test-unit test-dbus test-kernel test-kernel-arm64 test-kernel-debug test-kernel-debug-cached test-fetch \
         lint-driver demo bench install clean fuzz test-sanitize test-mqtt test-reliability test-report deb test-deb
 
 # The driver is built too when this machine already has kernel headers;
@@ -142,11 +143,32 @@ test-kernel-arm64:
 # Every guest suite on Debian's 6.1 source built with KASAN, lockdep, kmemleak
 # and DEBUG_OBJECTS (scripts/debug-kernel.sh, tests/kernel/debug/*.config),
 # built once per machine; any report of those fails. Slow: the bounds are wider.
-# Not in make test yet.
+DEBUG_VM = TILT_KERNELS=debug TILT_VM_TIMEOUT=$${TILT_VM_TIMEOUT:-14400} \
+	TILT_SUITE_TIMEOUT=$${TILT_SUITE_TIMEOUT:-3600} bash tests/kernel/vm/run.sh
 test-kernel-debug: userspace
 	@bash scripts/deps.sh kernel debugkernel
-	TILT_KERNELS=debug TILT_VM_TIMEOUT=$${TILT_VM_TIMEOUT:-14400} \
-		TILT_SUITE_TIMEOUT=$${TILT_SUITE_TIMEOUT:-3600} bash tests/kernel/vm/run.sh
+	$(DEBUG_VM)
+
+# make test's debug-kernel stage (its own output directory, so it runs beside
+# test-kernel). The first build of the debug kernel takes 9 minutes on 2 idle
+# cores (27 beside other builds) and all its suites more than an hour, so make test runs it only
+# where the kernel is already built (never building it), and then only
+# DEBUG_SUITES (a bash pattern on suite names: probe and remove, the rates, the
+# buffer, faults, unbind/bind and rmmod/insmod with the buffer running
+# DEBUG_CYCLES times each, suspend and resume).
+# Elsewhere, a fresh CI machine among them, it says so and passes. These suites
+# need no userspace build (70- and 80- do), so it starts beside the first build.
+DEBUG_SUITES ?= @(00|10|20|30|50|60|90)-*
+DEBUG_CYCLES ?= 10
+test-kernel-debug-cached:
+	@bash scripts/deps.sh kernel
+	@if bash scripts/debug-kernel.sh cached >/dev/null; then \
+		TILT_KERNEL_OUT=$${TILT_KERNEL_OUT:-$(BUILD)/kernel-debug} TILT_GUEST_SUITES='$(DEBUG_SUITES)' \
+			TILT_LIFECYCLE_CYCLES=$${TILT_LIFECYCLE_CYCLES:-$(DEBUG_CYCLES)} $(DEBUG_VM); \
+	else \
+		echo "not run here: the debug kernel is not built on this machine" \
+			"(make test-kernel-debug builds it once: 9 minutes on 2 idle cores)"; \
+	fi
 
 # checkpatch --strict, W=1 and sparse against 6.1 and 6.12; the DT binding and overlay.
 lint-driver:

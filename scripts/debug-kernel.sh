@@ -10,6 +10,8 @@
 #
 #   scripts/debug-kernel.sh           build once (cached), print the KEY=VALUE lines
 #   scripts/debug-kernel.sh key       only print the cache key
+#   scripts/debug-kernel.sh cached    print the KEY=VALUE lines if this machine
+#                                     has built it, else exit 3 (never builds)
 #
 # Prints KVER_debug, VMLINUZ_debug, MODDIR_debug, KDIR_debug (the lines
 # tests/kernel/vm/run.sh evals for its kernel tag "debug"); the rest goes to
@@ -112,12 +114,26 @@ build() { # build <final dir>
 	log "built $kver in $(cat "$final/build.seconds") s: $final"
 }
 
+print_paths() { # print_paths <cache dir of a complete build>
+	local dir=$1 kver
+	kver=$(cat "$dir/kver")
+	echo "KVER_debug=$kver"
+	echo "VMLINUZ_debug=$dir/root/boot/vmlinuz-$kver"
+	echo "MODDIR_debug=$dir/root/lib/modules/$kver"
+	echo "KDIR_debug=$dir/build"
+}
+
 main() {
 	[ -f "$TARBALL" ] || die "$TARBALL missing: run 'make deps' (scripts/deps.sh kernel)"
 	local key
 	key=$(cache_key)
 	if [ "${1:-}" = key ]; then
 		echo "$key"
+		return 0
+	fi
+	if [ "${1:-}" = cached ]; then
+		[ -f "$CACHE/$key/kver" ] || return 3
+		print_paths "$CACHE/$key"
 		return 0
 	fi
 	local tool
@@ -133,12 +149,7 @@ main() {
 	# tmp.* directory behind, removed here.
 	rm -rf "$CACHE"/tmp.*
 	[ -f "$dir/kver" ] || build "$dir"
-	local kver
-	kver=$(cat "$dir/kver")
-	echo "KVER_debug=$kver"
-	echo "VMLINUZ_debug=$dir/root/boot/vmlinuz-$kver"
-	echo "MODDIR_debug=$dir/root/lib/modules/$kver"
-	echo "KDIR_debug=$dir/build"
+	print_paths "$dir"
 }
 
 main "$@"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# make test: every stage of the table below, in three lanes that run side by
+# make test: every stage of the table below, in four lanes that run side by
 # side, each stage a make target; a table of the stages' wall times at the end.
 #
 #   host     on this machine's own architecture, one stage after the other,
@@ -11,6 +11,9 @@
 #            packages built and installed
 #   fetch    the downloads of the later stages (the x86 kernel images, the
 #            arm64 VM's root), made while the first stages use the processors
+#   debug    the driver under the debug kernel (KASAN, lockdep, kmemleak), only
+#            where this machine has built it: a stage that prints a line
+#            "not run here: WHY" passes and shows as "not here" in the table
 #
 # Why lanes: one stage alone leaves much of a 2-core machine idle (the D-Bus
 # and reliability stages wait on timers, the arm64 VM is one vCPU, downloads
@@ -52,6 +55,7 @@ release   test-cross     test-cross
 release   kernel-arm64   test-kernel-arm64
 release   deb            deb
 release   test-deb       test-deb
+debug     kernel-debug   test-kernel-debug-cached
 "
 
 say() { echo "make test: $*"; }
@@ -78,13 +82,19 @@ run_lane() { # run_lane LANE: its stages in order, until one fails
 			say "[$lane] $name: FAILED (exit $rc)"
 			return 1
 		fi
-		[ "$lane" = host ] || say "[$lane] $name: passed in $(($(date +%s) - t0)) s"
+		if [ "$lane" != host ] && grep -q '^not run here: ' "$logs/$name.log"; then
+			say "[$lane] $name: $(grep -m1 '^not run here: ' "$logs/$name.log")"
+		elif [ "$lane" != host ]; then
+			say "[$lane] $name: passed in $(($(date +%s) - t0)) s"
+		fi
 	done <<<"$STAGES"
 	return 0
 }
 
 run_lane fetch &
 fetch_pid=$!
+run_lane debug &
+debug_pid=$!
 run_lane release &
 release_pid=$!
 run_lane host
@@ -93,6 +103,8 @@ host_rc=$?
 wait "$release_pid"
 release_rc=$?
 wait "$fetch_pid"
+wait "$debug_pid"
+debug_rc=$?
 
 # The table: every stage, its lane, its result and wall time; the log of a
 # failed background stage.
@@ -103,7 +115,10 @@ while read -r lane name _; do
 	[ -n "$name" ] || continue
 	if [ -f "$logs/$name.result" ]; then
 		read -r _ _ src secs <"$logs/$name.result"
-		if [ "$src" -eq 0 ]; then
+		if [ "$src" -eq 0 ] && [ "$lane" != host ] && grep -q '^not run here: ' "$logs/$name.log"; then
+			printf 'make test: %-14s %-8s %-8s %5d s  (%s)\n' "$name" "$lane" "not here" "$secs" \
+				"$(sed -n 's/^not run here: //p' "$logs/$name.log" | head -1)"
+		elif [ "$src" -eq 0 ]; then
 			printf 'make test: %-14s %-8s %-8s %5d s\n' "$name" "$lane" passed "$secs"
 		elif [ "$lane" = fetch ]; then
 			# Not a test: the stages that need the download make it themselves.
@@ -128,6 +143,6 @@ while read -r lane name _; do
 		rc=1
 	fi
 done <<<"$STAGES"
-[ $host_rc -eq 0 ] && [ $release_rc -eq 0 ] || rc=1
+[ $host_rc -eq 0 ] && [ $release_rc -eq 0 ] && [ $debug_rc -eq 0 ] || rc=1
 say "wall time $(($(date +%s) - start)) s ($([ $rc -eq 0 ] && echo passed || echo FAILED))"
 exit $rc

@@ -49,6 +49,8 @@ dpkg-query -W -f='${db:Status-Status}' busybox-static 2>/dev/null | grep -qx ins
 	die "$BUSYBOX is not the static busybox the initramfs needs: run 'make deps' (busybox-static)"
 
 mkdir -p "$OUT_BASE"
+# Absolute: the guest mounts its results share at this path under its root.
+OUT_BASE=$(cd "$OUT_BASE" && pwd)
 exec 8>"$OUT_BASE/.lock"
 if ! flock -n 8; then
 	say "waiting for the other test-kernel run using $OUT_BASE"
