@@ -94,6 +94,17 @@ std::string refusal(const std::string &text, const std::optional<part_identity> 
 	return "accepted";
 }
 
+// What to_json_text says when it refuses to write c ("written" when it does not).
+std::string write_refusal(const calibration &c)
+{
+	try {
+		(void)to_json_text(c);
+	} catch (const store_error &e) {
+		return e.what();
+	}
+	return "written";
+}
+
 } // namespace
 
 TEST(Store, RoundTripIsExact)
@@ -316,13 +327,8 @@ TEST(Store, BadResidualPointsAreRefused)
 	two_axis.model = "adxc1500";
 	two_axis.accel_axes = 2;
 	two_axis.residuals[2] = {{g_force(1.0), milli_g(0.1)}};
-	try {
-		(void)to_json_text(two_axis);
-		FAIL() << "a residual of an axis the part lacks was stored";
-	} catch (const store_error &e) {
-		EXPECT_THAT(e.what(), HasSubstr("axes.z.residuals given for an axis the part does "
-						"not have (accel_axes 2)"));
-	}
+	EXPECT_THAT(write_refusal(two_axis), HasSubstr("axes.z.residuals given for an axis the "
+						       "part does not have (accel_axes 2)"));
 	EXPECT_THAT(refusal(edited([](auto &j) {
 			    auto &r = j["axes"]["y"]["residuals"];
 			    for (int k = 0; k < 257; ++k)
@@ -359,13 +365,8 @@ TEST(Store, ValuesOutOfRangeAreRefused)
 	// And nothing of the kind is ever written.
 	calibration c = sample_calibration();
 	c.axis[1].offset.b = std::numeric_limits<double>::quiet_NaN();
-	try {
-		(void)to_json_text(c);
-		FAIL() << "a NaN was stored";
-	} catch (const store_error &e) {
-		EXPECT_THAT(e.what(), HasSubstr("refusing to store the calibration: value out of "
+	EXPECT_THAT(write_refusal(c), HasSubstr("refusing to store the calibration: value out of "
 						"range: axes.y.offset_g.b is not a finite number"));
-	}
 	temp_dir d;
 	EXPECT_THROW(save_calibration(d.path() / "c.json", c), store_error);
 	EXPECT_TRUE(d.entries().empty());
