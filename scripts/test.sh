@@ -59,10 +59,12 @@ debug     kernel-debug   test-kernel-debug-cached
 "
 
 say() { echo "make test: $*"; }
+# Why a stage that passed did not run here: its log's "not run here: WHY" line.
+not_here() { sed -n 's/^not run here: //p' "$logs/$1.log" 2>/dev/null | head -1; }
 wanted() { [ -z "${TILT_TEST_STAGES:-}" ] || [[ " $TILT_TEST_STAGES " == *" $1 "* ]]; }
 
 run_lane() { # run_lane LANE: its stages in order, until one fails
-	local lane=$1 l name target t0 rc
+	local lane=$1 l name target t0 rc why
 	while read -r l name target; do
 		[ "$l" = "$lane" ] || continue
 		wanted "$name" || continue
@@ -82,8 +84,9 @@ run_lane() { # run_lane LANE: its stages in order, until one fails
 			say "[$lane] $name: FAILED (exit $rc)"
 			return 1
 		fi
-		if [ "$lane" != host ] && grep -q '^not run here: ' "$logs/$name.log"; then
-			say "[$lane] $name: $(grep -m1 '^not run here: ' "$logs/$name.log")"
+		why=$(not_here "$name")
+		if [ -n "$why" ]; then
+			say "[$lane] $name: not run here: $why"
 		elif [ "$lane" != host ]; then
 			say "[$lane] $name: passed in $(($(date +%s) - t0)) s"
 		fi
@@ -100,11 +103,9 @@ release_pid=$!
 run_lane host
 host_rc=$?
 [ $host_rc -eq 0 ] || say "the host lane stopped; waiting for the release lane"
-wait "$release_pid"
-release_rc=$?
-wait "$fetch_pid"
-wait "$debug_pid"
-debug_rc=$?
+# The lanes' own exit codes add nothing: a failed stage, and every stage a
+# stopped lane did not run, fail the table below.
+wait "$release_pid" "$fetch_pid" "$debug_pid"
 
 # The table: every stage, its lane, its result and wall time; the log of a
 # failed background stage.
@@ -115,9 +116,9 @@ while read -r lane name _; do
 	[ -n "$name" ] || continue
 	if [ -f "$logs/$name.result" ]; then
 		read -r _ _ src secs <"$logs/$name.result"
-		if [ "$src" -eq 0 ] && [ "$lane" != host ] && grep -q '^not run here: ' "$logs/$name.log"; then
+		if [ "$src" -eq 0 ] && [ -n "$(not_here "$name")" ]; then
 			printf 'make test: %-14s %-8s %-8s %5d s  (%s)\n' "$name" "$lane" "not here" "$secs" \
-				"$(sed -n 's/^not run here: //p' "$logs/$name.log" | head -1)"
+				"$(not_here "$name")"
 		elif [ "$src" -eq 0 ]; then
 			printf 'make test: %-14s %-8s %-8s %5d s\n' "$name" "$lane" passed "$secs"
 		elif [ "$lane" = fetch ]; then
@@ -143,6 +144,5 @@ while read -r lane name _; do
 		rc=1
 	fi
 done <<<"$STAGES"
-[ $host_rc -eq 0 ] && [ $release_rc -eq 0 ] && [ $debug_rc -eq 0 ] || rc=1
 say "wall time $(($(date +%s) - start)) s ($([ $rc -eq 0 ] && echo passed || echo FAILED))"
 exit $rc

@@ -80,36 +80,47 @@ std::vector<temperature_cluster> cluster_temperatures(const std::vector<capture_
 	return out;
 }
 
-milli_g capture_residual_rms(const calibration &cal, const std::vector<capture_result> &captures)
+namespace {
+
+// What the calibration leaves of each capture (calibrated mean − expected, g, per
+// axis): one apply() per capture, for both residual figures.
+std::vector<std::array<double, 3>> capture_errors(const calibration &cal,
+						  const std::vector<capture_result> &captures)
 {
-	const unsigned n = std::min(cal.accel_axes, 3u);
-	double sq = 0.0;
-	std::size_t count = 0;
+	std::vector<std::array<double, 3>> out;
+	out.reserve(captures.size());
 	for (const auto &c : captures) {
 		const auto a = cal.apply(c.mean, c.temperature);
 		const auto e = c.where.expected();
-		for (unsigned i = 0; i < n; ++i) {
-			const double r = a[i].value() - e[i].value();
-			sq += r * r;
+		out.push_back({a[0].value() - e[0].value(), a[1].value() - e[1].value(),
+			       a[2].value() - e[2].value()});
+	}
+	return out;
+}
+
+milli_g pooled_rms(const std::vector<std::array<double, 3>> &errors, unsigned axes)
+{
+	double sq = 0.0;
+	std::size_t count = 0;
+	for (const auto &r : errors)
+		for (unsigned i = 0; i < axes; ++i) {
+			sq += r[i] * r[i];
 			++count;
 		}
-	}
 	return milli_g(count ? 1000.0 * std::sqrt(sq / static_cast<double>(count)) : 0.0);
 }
 
-std::array<std::vector<residual_point>, 3> capture_residuals(const calibration &cal,
-							     const std::vector<capture_result> &captures)
+std::array<std::vector<residual_point>, 3> per_position(const std::vector<std::array<double, 3>> &errors,
+							const std::vector<capture_result> &captures,
+							unsigned axes)
 {
-	const unsigned n = std::min(cal.accel_axes, 3u);
 	std::array<std::vector<residual_point>, 3> out{};
-	for (unsigned i = 0; i < n; ++i) {
+	for (unsigned i = 0; i < axes; ++i) {
 		// (expected, r²) per capture, then one rms per expected value.
 		std::vector<std::pair<double, double>> r;
-		for (const auto &c : captures) {
-			const double e = c.where.expected()[i].value();
-			const double d = cal.apply(c.mean, c.temperature)[i].value() - e;
-			r.emplace_back(e, 1e6 * d * d);
-		}
+		for (std::size_t k = 0; k < captures.size(); ++k)
+			r.emplace_back(captures[k].where.expected()[i].value(),
+				       1e6 * errors[k][i] * errors[k][i]);
 		std::sort(r.begin(), r.end());
 		for (std::size_t k = 0; k < r.size();) {
 			std::size_t m = k;
@@ -126,6 +137,19 @@ std::array<std::vector<residual_point>, 3> capture_residuals(const calibration &
 			out[i].clear();
 	}
 	return out;
+}
+
+} // namespace
+
+milli_g capture_residual_rms(const calibration &cal, const std::vector<capture_result> &captures)
+{
+	return pooled_rms(capture_errors(cal, captures), std::min(cal.accel_axes, 3u));
+}
+
+std::array<std::vector<residual_point>, 3> capture_residuals(const calibration &cal,
+							     const std::vector<capture_result> &captures)
+{
+	return per_position(capture_errors(cal, captures), captures, std::min(cal.accel_axes, 3u));
 }
 
 namespace {
@@ -522,8 +546,9 @@ calibration calibrate(const std::vector<capture_result> &captures, const calibra
 			[](const capture_result &c) { return c.where.tilted(); }))
 		fit_linearity_axes(captures, n, cal);
 
-	cal.residual_rms = capture_residual_rms(cal, captures);
-	cal.residuals = capture_residuals(cal, captures);
+	const auto errors = capture_errors(cal, captures);
+	cal.residual_rms = pooled_rms(errors, std::min(cal.accel_axes, 3u));
+	cal.residuals = per_position(errors, captures, std::min(cal.accel_axes, 3u));
 	cal.created = options.created.empty() ? now_iso8601() : options.created;
 	return cal;
 }
