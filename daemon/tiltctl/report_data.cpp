@@ -232,6 +232,7 @@ json budget_json(const tilt::calibration &cal)
 		  {"noise_rms_mg", 4.0},
 		  {"temperature_c", in.temperature ? json(in.temperature->value()) : json(nullptr)},
 		  {"part_identified", in.part_identified},
+		  {"coverage", est.coverage},
 		  {"coverage_factor", est.coverage_factor},
 		  {"pitch_deg", est.pitch.value()},
 		  {"roll_deg", est.roll.value()},

@@ -271,8 +271,11 @@ void budget_section(const json &r, std::string &out)
 	       number(a["noise_rms_mg"].get<double>(), 1) + " mg rms noise" +
 	       (a["part_identified"].get<bool>() ? "" : ", part not identified (no credit for the calibration)") +
 	       ": pitch ±<b>" + number(a["pitch_deg"].get<double>(), 3) + "°</b>, roll ±<b>" +
-	       number(a["roll_deg"].get<double>(), 3) + "°</b> (k = " +
-	       number(a["coverage_factor"].get<double>(), 3) + ").</p>\n<table>\n";
+	       number(a["roll_deg"].get<double>(), 3) + "°</b>: the " +
+	       number(100.0 * a["coverage"].get<double>(), 0) +
+	       " % quantile of the terms below, each a uniform or Gaussian error, " +
+	       number(a["coverage_factor"].get<double>(), 2) +
+	       " times their combined standard uncertainty (a Gaussian's would be 2.58).</p>\n<table>\n";
 	row(out, {"axis", "sensitivity", "initial offset", "nonlinearity", "cross-axis", "temperature drift",
 		  "other offset", "fit residual", "noise", "combined (mg)"},
 	    true);

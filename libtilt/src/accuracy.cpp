@@ -3,9 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <vector>
 
-#include "tilt/budget.hpp"
+#include "tilt/coverage_bound.hpp"
 
 namespace tilt {
 
@@ -18,16 +19,24 @@ double asin_clamped(double v)
 	return std::asin(std::clamp(v, -1.0, 1.0));
 }
 
-// One term's half-width L (mg) as uniform: standard uncertainty L/√3.
+// The uniform terms of one axis: each half-width L (mg) kept for the
+// distribution's quantile, and its standard uncertainty L/√3 returned. A term a
+// distrusted calibration claims to remove is two parts' errors, its correction's
+// and this part's: two independent terms of the same limit.
 struct uniform_terms {
+	accuracy_terms &t;
 	double var = 0.0;
-	double limit = 0.0;
-	milli_g add(double half_width)
+	milli_g add(double half_width, unsigned copies = 1)
 	{
+		// Zero widths too: the same terms keep the same places from one
+		// reading to the next (coverage_bound_cache compares them in order).
 		const double h = std::fabs(half_width);
-		var += h * h / 3.0;
-		limit += h;
-		return milli_g(h / sqrt3);
+		for (unsigned c = 0; c < copies && t.limit_count < t.limits.size(); ++c) {
+			t.limits[t.limit_count++] = milli_g(h);
+			t.uniform_limit = milli_g(t.uniform_limit.value() + h);
+			var += h * h / 3.0;
+		}
+		return milli_g(h * std::sqrt(static_cast<double>(copies)) / sqrt3);
 	}
 };
 
@@ -120,17 +129,17 @@ std::array<accuracy_terms, 3> accuracy_terms_of(const calibration &cal, const ac
 	const bool offset = (c.steps & (step_zero | step_flip | step_six_position)) != 0;
 	const bool linear = (c.steps & step_linearity) != 0;
 	const bool cross = (c.steps & step_six_position) != 0;
-	// √2 on the terms the distrusted calibration claims to remove: its
+	// Twice the terms the distrusted calibration claims to remove: its
 	// correction and this part's error are two parts' values. A term it leaves
 	// alone is this part's own error only.
-	const auto widen_if = [&](std::uint32_t steps) {
-		return !trusted && (cal.steps & steps) ? std::sqrt(2.0) : 1.0;
+	const auto copies_if = [&](std::uint32_t steps) {
+		return !trusted && (cal.steps & steps) ? 2u : 1u;
 	};
-	const double w_gain = widen_if(step_flip | step_six_position);
-	const double w_offset = widen_if(step_zero | step_flip | step_six_position);
-	const double w_linear = widen_if(step_linearity);
-	const double w_cross = widen_if(step_six_position);
-	const double w_drift = widen_if(step_temp_offset);
+	const unsigned w_gain = copies_if(step_flip | step_six_position);
+	const unsigned w_offset = copies_if(step_zero | step_flip | step_six_position);
+	const unsigned w_linear = copies_if(step_linearity);
+	const unsigned w_cross = copies_if(step_six_position);
+	const unsigned w_drift = copies_if(step_temp_offset);
 
 	const double share = std::clamp(model.temperature_share, 0.0, 1.0);
 	const double variation = model.offset_variation.value();
@@ -141,23 +150,23 @@ std::array<accuracy_terms, 3> accuracy_terms_of(const calibration &cal, const ac
 	const unsigned axes = std::min(in.accel_axes, 3u);
 	for (unsigned i = 0; i < axes; ++i) {
 		accuracy_terms &t = out[i];
-		uniform_terms u;
+		uniform_terms u{t};
 		const double ai = std::fabs(in.accel[i].value());
-		t.sensitivity = u.add(gain ? 0.0 : w_gain * model.sensitivity * 1000.0 * ai);
-		t.initial_offset = u.add(offset ? 0.0 : w_offset * model.initial_offset.value());
-		t.nonlinearity = u.add(linear ? 0.0 : w_linear * model.nonlinearity.value());
+		t.sensitivity = u.add(gain ? 0.0 : model.sensitivity * 1000.0 * ai, w_gain);
+		t.initial_offset = u.add(offset ? 0.0 : model.initial_offset.value(), w_offset);
+		t.nonlinearity = u.add(linear ? 0.0 : model.nonlinearity.value(), w_linear);
 		double cross_var = 0.0;
 		if (!cross)
 			for (unsigned j = 0; j < 3; ++j)
 				if (j != i) {
-					const double h = w_cross * model.cross_axis * 1000.0 *
-							 std::fabs(in.accel[j].value());
-					cross_var += h * h / 3.0;
-					u.var += h * h / 3.0;
-					u.limit += h;
+					const double s = u.add(model.cross_axis * 1000.0 *
+								       std::fabs(in.accel[j].value()),
+							       w_cross)
+								 .value();
+					cross_var += s * s;
 				}
 		t.cross_axis = milli_g(std::sqrt(cross_var));
-		t.temperature_drift = u.add(w_drift * share * variation * f);
+		t.temperature_drift = u.add(share * variation * f, w_drift);
 
 		double gauss = 0.0;
 		if (in.offset_uncertainty[i]) {
@@ -176,41 +185,49 @@ std::array<accuracy_terms, 3> accuracy_terms_of(const calibration &cal, const ac
 		gauss += t.noise.value() * t.noise.value();
 
 		t.gaussian = milli_g(std::sqrt(gauss));
-		t.uniform_limit = milli_g(u.limit);
 		t.combined = milli_g(std::sqrt(u.var + gauss));
 	}
 	return out;
 }
 
 accuracy_estimate estimate_accuracy(const calibration &cal, const accuracy_input &in,
-				    const accuracy_model &model)
+				    const accuracy_model &model, accuracy_cache *cache)
 {
 	accuracy_estimate r;
 	r.axis = accuracy_terms_of(cal, in, model);
-	r.coverage_factor = k_sigma_for_probability(1.0 - model.coverage);
+	r.coverage = model.coverage;
 	std::array<double, 3> dp{}, dr{};
 	if (!angle_jacobian(in, dp, dr)) {
 		r.pitch = r.roll = r.accuracy = degrees(90.0);
 		r.pitch_sigma = r.roll_sigma = degrees(90.0);
 		return r;
 	}
-	auto bound = [&](const std::array<double, 3> &d, degrees &sigma) {
-		double var = 0.0, gvar = 0.0, limit = 0.0;
+	// Each uniform term, scaled by its axis's slope, is one term of the angle's
+	// error; the Gaussian ones combine into one.
+	auto bound = [&](const std::array<double, 3> &d, degrees &sigma, coverage_bound_cache *reuse) {
+		std::array<double, 3 * accuracy_terms::max_limits> widths; // the first `count` are set
+		std::size_t count = 0;
+		double var = 0.0, gvar = 0.0;
 		for (std::size_t i = 0; i < 3; ++i) {
-			const double c = to_g(r.axis[i].combined).value();
-			const double g = to_g(r.axis[i].gaussian).value();
+			const accuracy_terms &t = r.axis[i];
+			const double c = to_g(t.combined).value();
+			const double g = to_g(t.gaussian).value();
 			var += d[i] * d[i] * c * c;
 			gvar += d[i] * d[i] * g * g;
-			limit += std::fabs(d[i]) * to_g(r.axis[i].uniform_limit).value();
+			for (std::size_t j = 0; j < t.limit_count; ++j)
+				widths[count++] = std::fabs(d[i]) * to_g(t.limits[j]).value();
 		}
 		sigma = to_deg(radians(std::sqrt(var)));
-		const double k = r.coverage_factor;
-		const double b = std::min(k * std::sqrt(var), limit + k * std::sqrt(gvar));
+		const std::span<const double> w(widths.data(), count);
+		const double b = reuse ? reuse->bound(w, std::sqrt(gvar), model.coverage)
+				   : coverage_bound(w, std::sqrt(gvar), model.coverage);
 		return degrees(std::min(90.0, to_deg(radians(b)).value()));
 	};
-	r.pitch = bound(dp, r.pitch_sigma);
-	r.roll = bound(dr, r.roll_sigma);
+	r.pitch = bound(dp, r.pitch_sigma, cache ? &cache->pitch : nullptr);
+	r.roll = bound(dr, r.roll_sigma, cache ? &cache->roll : nullptr);
 	r.accuracy = std::max(r.pitch, r.roll);
+	const degrees s = r.pitch >= r.roll ? r.pitch_sigma : r.roll_sigma;
+	r.coverage_factor = s.value() > 0.0 ? r.accuracy.value() / s.value() : 0.0;
 	return r;
 }
 

@@ -190,7 +190,8 @@ reading pipeline::current_reading(std::size_t noise_of_n) const
 		for (unsigned i = 0; i < n; ++i)
 			if (track[i].tracked)
 				in.offset_uncertainty[i] = to_g(track[i].uncertainty / 3.0);
-		r.accuracy = estimate_accuracy(cal_, in, cfg_.accuracy).accuracy;
+		r.accuracy = estimate_accuracy(cal_, in, cfg_.accuracy, &bound_cache_[noise_of_n ? 1 : 0])
+				     .accuracy;
 	}
 	// In-range samples keep every sum finite; this is the last line should a
 	// calibration or a future change still produce a NaN.

@@ -33,7 +33,9 @@
 
 #include "tilt/calibrate.hpp"
 #include "tilt/capture.hpp"
+#include "tilt/coverage_bound.hpp"
 #include "tilt/dummy_backend.hpp"
+#include "tilt/inclination.hpp"
 #include "tilt/part_model.hpp"
 #include "tilt/pipeline.hpp"
 
@@ -219,6 +221,46 @@ outcome measure(const part_source &src, std::uint64_t noise, const tilt::calibra
 	return o;
 }
 
+// The floor of the ratio: a bound that knows each reading's error distribution
+// exactly — the ageing offset's alone, uniform within ±limit per axis, on a
+// part with no other error — against the error that offset alone makes at this
+// pose (the same offsets as the "+ ageing offset" rows).
+outcome oracle(unsigned axes, tilt::orientation pose, const std::array<double, 3> &offset, double limit)
+{
+	const auto g = tilt::gravity_in_sensor_frame(pose);
+	const auto angles = [axes](std::array<double, 3> a) {
+		std::array<tilt::g_force, 3> v{tilt::g_force(a[0]), tilt::g_force(a[1]), tilt::g_force(a[2])};
+		if (axes < 3)
+			v[2] = tilt::reconstruct_z(v[0], v[1]);
+		const auto att = tilt::tri_axis_attitude(v);
+		return std::array<double, 2>{att.pitch.value(), att.roll.value()};
+	};
+	std::array<double, 3> truth{}, aged{};
+	for (std::size_t i = 0; i < 3; ++i) {
+		truth[i] = g[i].value();
+		aged[i] = truth[i] + offset[i];
+	}
+	const auto t = angles(truth);
+	const auto e = angles(aged);
+	// Each axis's offset moves each angle by ∂θ/∂a_i · o_i: a uniform term of
+	// half-width |∂θ/∂a_i| · limit (central differences).
+	std::array<std::vector<double>, 2> widths;
+	constexpr double d = 1e-6;
+	for (std::size_t i = 0; i < axes; ++i) {
+		auto up = truth, down = truth;
+		up[i] += d;
+		down[i] -= d;
+		const auto u = angles(up), w = angles(down);
+		for (std::size_t k = 0; k < 2; ++k)
+			widths[k].push_back(std::fabs(u[k] - w[k]) / (2.0 * d) * limit);
+	}
+	outcome o;
+	o.pitch_err = std::fabs(e[0] - t[0]);
+	o.roll_err = std::fabs(e[1] - t[1]);
+	o.accuracy = std::max(tilt::coverage_bound(widths[0], 0.0, 0.99), tilt::coverage_bound(widths[1], 0.0, 0.99));
+	return o;
+}
+
 void record(procedure &proc, const outcome &o)
 {
 	proc.pitch_err.push_back(o.pitch_err);
@@ -369,6 +411,7 @@ int main(int argc, char **argv)
 	// within ±10 mg per axis, as the service-life bench draws it), after calibration.
 	procedure article_offset{"(b) + ageing offset uniform +-10 mg per axis", 100, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
 	procedure best_offset{"(c) + ageing offset uniform +-10 mg per axis", 1000, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
+	procedure floor{"floor: a bound knowing the ageing offset's law", 0, "-", 0.0, {}, {}, 0, 0, {}, 0, false};
 	procedure *honesty[] = {&uncal, &zero, &flip, &article, &best, &article_aged, &best_aged,
 				&article_offset, &best_offset};
 	constexpr double ageing_offset_limit = 0.010; // g
@@ -406,6 +449,7 @@ int main(int argc, char **argv)
 			const std::uint64_t own = (src.seed ^ 0xa5a5a5a5a5a5a5a5ull) * 1000003ull + 2 * k;
 			record(article_offset, measure(src, own, cal_b, pose, t, article.average_n, offset));
 			record(best_offset, measure(src, own + 1, cal_c, pose, t, best.average_n, offset));
+			record(floor, oracle(s.axes, pose, offset, ageing_offset_limit));
 		}
 	}
 
@@ -498,6 +542,11 @@ int main(int argc, char **argv)
 			    h.coverage >= coverage_target ? "met" : "NOT MET",
 			    h.ratio <= ratio_target ? "met" : "NOT MET");
 	}
+	{
+		const auto h = honesty_of(floor);
+		std::printf("%-50.50s %8.2f%% %8.2f%% %7.3f° %7.3f° %7.2f %9s %9s\n", floor.name, h.coverage,
+			    h.both, h.median_acc, h.median_err, h.ratio, "-", "(floor)");
+	}
 	std::printf("'covered': pitch and roll errors within Accuracy (target >= %.0f %%); 'both': "
 		    "readings with both within it;\n'ratio': median Accuracy / median |error| (target "
 		    "<= %.0f). The aged rows measure the parts of (b) and (c) at the end\nof their "
@@ -505,7 +554,12 @@ int main(int argc, char **argv)
 		    "offset'\nrows give each part an offset after calibration as large as the bound's "
 		    "ageing term allows. A Gaussian "
 		    "error's 99 %% bound is\n3.8x its median (2.576 / 0.674), a uniform one's 2.0x: "
-		    "ratio <= 2 with 99 %% coverage needs errors flatter than uniform.\n\n",
+		    "ratio <= 2 with 99 %% coverage needs errors flatter than uniform.\nThe floor row: "
+		    "the same poses and offsets on a part with no other error, under a bound that knows\n"
+		    "the offset's law exactly (the 99 %% quantile of its uniform terms carried to the "
+		    "angle): the least\nratio of a bound that holds at 99 %% for every reading. At a tilt two "
+		    "axes carry the offset into one angle,\nand their sum is less flat than one "
+		    "uniform.\n\n",
 		    coverage_target, ratio_target);
 
 	// The summary: every figure against its target and the article's. The corner

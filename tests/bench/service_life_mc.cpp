@@ -46,6 +46,7 @@ struct settings {
 	std::size_t measurements = 8;
 	bool narrow = false;
 	std::size_t capture_samples = 500;
+	std::string dump; // a CSV of every tracked 3-axis measurement, for analysis
 };
 
 constexpr double ambient = 25.0, hot = 85.0, cold = -40.0;
@@ -167,7 +168,7 @@ struct population {
 };
 
 void run_part(const settings &s, unsigned axes, std::size_t index, population &pop,
-	      tilt::noise_generator &conditions)
+	      tilt::noise_generator &conditions, std::FILE *dump)
 {
 	const std::uint64_t seed = s.seed + index;
 	const tilt::part p = tilt::draw_part(tilt::error_model{}, seed, axes);
@@ -227,13 +228,34 @@ void run_part(const settings &s, unsigned axes, std::size_t index, population &p
 		tilt::pipeline corrected(pc, cal);
 		corrected.set_offset_correction(tr.correction());
 		const auto g = tilt::gravity_in_sensor_frame(pose);
+		std::array<double, 3> raw{};
+		double temp = 0.0;
 		for (std::size_t n = 0; n < pc.average_n; ++n) {
 			const auto x = sp.next(g, 0.0);
 			plain.push(x);
 			corrected.push(x);
+			for (std::size_t i = 0; i < 3; ++i)
+				raw[i] += x.accel[i].value() / static_cast<double>(pc.average_n);
+			temp += x.temperature.value() / static_cast<double>(pc.average_n);
 		}
 		const auto a = plain.current_reading();
 		const auto b = corrected.current_reading();
+		if (dump && axes == 3) {
+			// Per axis: what the calibration and the correction leave of the
+			// mean (mg), and the tracker's 3σ there.
+			const auto c = cal.apply({tilt::g_force(raw[0]), tilt::g_force(raw[1]),
+						  tilt::g_force(raw[2])},
+						 tilt::celsius(temp));
+			const auto k = tr.correction().at(tilt::celsius(temp));
+			std::fprintf(dump, "%zu,%.2f,%.3f,%.3f,%.5f,%.5f,%.5f", index, temp,
+				     pose.pitch.value(), pose.roll.value(), b.pitch.value() - pose.pitch.value(),
+				     b.roll.value() - pose.roll.value(), b.accuracy.value());
+			for (std::size_t i = 0; i < 3; ++i)
+				std::fprintf(dump, ",%.4f,%.4f,%.4f",
+					     (c[i].value() - g[i].value() - k[i].offset.value()) * 1000.0,
+					     k[i].uncertainty.value(), cal.residual_near(static_cast<unsigned>(i), c[i]).value());
+			std::fprintf(dump, "\n");
+		}
 		pop.without.add(a.pitch.value() - pose.pitch.value(), a.roll.value() - pose.roll.value(),
 				a.accuracy.value());
 		pop.with.add(b.pitch.value() - pose.pitch.value(), b.roll.value() - pose.roll.value(),
@@ -264,9 +286,11 @@ settings parse(int argc, char **argv)
 			s.measurements = value();
 		else if (a == "--narrow")
 			s.narrow = true;
+		else if (a == "--dump" && i + 1 < argc)
+			s.dump = argv[++i];
 		else {
 			std::fprintf(stderr, "usage: %s [--parts N] [--parkings K] [--seed S] "
-					     "[--measurements M] [--narrow]\n", argv[0]);
+					     "[--measurements M] [--narrow] [--dump FILE]\n", argv[0]);
 			std::exit(2);
 		}
 	}
@@ -307,15 +331,21 @@ int main(int argc, char **argv)
 {
 	const settings s = parse(argc, argv);
 	const auto start = std::chrono::steady_clock::now();
+	std::FILE *dump = s.dump.empty() ? nullptr : std::fopen(s.dump.c_str(), "w");
+	if (dump)
+		std::fprintf(dump, "part,temp_c,pitch,roll,err_pitch,err_roll,accuracy,"
+				   "ex_mg,ux_mg,rx_mg,ey_mg,uy_mg,ry_mg,ez_mg,uz_mg,rz_mg\n");
 	population pop[2]; // 3-axis, 2-axis
 	const unsigned axes_of[2] = {3, 2};
 	for (std::size_t k = 0; k < 2; ++k) {
 		// The same conditions for both kinds of part.
 		tilt::noise_generator conditions(s.seed ^ 0x2545f4914f6cdd1dull);
 		for (std::size_t i = 0; i < s.parts; ++i)
-			run_part(s, axes_of[k], i, pop[k], conditions);
+			run_part(s, axes_of[k], i, pop[k], conditions, dump);
 	}
 	const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+	if (dump)
+		std::fclose(dump);
 
 	std::printf("Service-life Monte Carlo: %zu parts of each kind (seed %llu), best end-of-line "
 		    "calibration, then an\nageing offset uniform within ±%.0f mg per axis, then %zu "

@@ -115,7 +115,10 @@ close(t1[1]['worst_case_deg'], 1.28, 0.005, 'Table 1 after, degrees')
 assert '129.0 mg' in page and '22.4 mg' in page and '7.41°' in page and '1.28°' in page
 acc = rep['budget']['accuracy']
 assert 0.05 < acc['pitch_deg'] < 1.21 and 0.05 < acc['roll_deg'] < 1.21, acc
-close(acc['coverage_factor'], 2.576, 0.001, 'k')
+# The bound is the terms' own 99 % quantile: no more than a Gaussian's 2.576 σ
+# (uniform terms have lighter tails), no less than a single uniform term's 0.99·√3 σ.
+assert acc['coverage'] == 0.99, acc['coverage']
+assert 0.99 * 3 ** 0.5 <= acc['coverage_factor'] <= 2.576, acc['coverage_factor']
 assert all(t['sensitivity_mg'] == 0 and t['initial_offset_mg'] == 0 and t['nonlinearity_mg'] == 0
            for t in acc['terms']), 'a six-position + linearity calibration removes these terms'
 print(f'budget: Table 1 129 mg → 22.4 mg; this calibration ±{acc["pitch_deg"]:.3f}° pitch')

@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
 // The live accuracy bound, term by term against values worked out by hand from
 // the model in accuracy.hpp (limits 3 %, 15 mg, 10 mg, 0.1 %, 50 mg of which 80 %
-// temperature; a uniform limit L has standard uncertainty L/√3; k = 2.5758 for 99 %).
+// temperature; a uniform limit L has standard uncertainty L/√3). The bounds
+// themselves — the 99 % quantile of a sum of uniform terms and a Gaussian — are
+// checked against the same quantile computed independently, by inverting the
+// characteristic function (Gil-Pelaez: P(|X| ≤ b) = (2/π)∫ sin(bt)/t · φ(t) dt,
+// φ(t) = Π sin(L_i t)/(L_i t) · exp(−σ²t²/2), Simpson's rule, 4·10⁵ steps).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +20,15 @@ namespace {
 constexpr double k99 = 2.5758293035489004; // Φ⁻¹(0.995)
 constexpr double rad_to_deg = 180.0 / std::numbers::pi;
 const double sqrt3 = std::sqrt(3.0);
+
+// A bound (degrees) against the independently computed quantile (mrad): never
+// below it, above it by at most coverage_bound's grid margin (1 % here).
+void expect_quantile(degrees bound, double exact_mrad)
+{
+	const double mrad = bound.value() / rad_to_deg * 1000.0;
+	EXPECT_GE(mrad, exact_mrad);
+	EXPECT_LE(mrad, exact_mrad * 1.01);
+}
 
 calibration flip_at(std::initializer_list<double> points, bool compensated = true)
 {
@@ -47,13 +60,25 @@ accuracy_input pitched(double deg, double noise_mg, std::size_t n)
 
 } // namespace
 
-TEST(Accuracy, CoverageFactorIs99PercentGaussian)
+TEST(Accuracy, CoverageFactorDependsOnTheShape)
 {
-	const auto e = estimate_accuracy(calibration{}, level(4, 1));
-	EXPECT_NEAR(e.coverage_factor, k99, 1e-12);
-	accuracy_model m95;
-	m95.coverage = 0.95;
-	EXPECT_NEAR(estimate_accuracy(calibration{}, level(4, 1), m95).coverage_factor, 1.959964, 1e-6);
+	// A Gaussian term that dominates (a tracked offset of 20 mg σ on x, level):
+	// the bound is 2.576 σ of the angle. Uniform terms that dominate: less.
+	accuracy_input in = level(0, 1000);
+	in.offset_uncertainty[0] = g_force(0.020);
+	in.offset_uncertainty[1] = g_force(0.020);
+	calibration six;
+	six.steps = step_six_position | step_temp_offset | step_linearity;
+	six.temperature_points = {celsius(-40), celsius(25), celsius(85)};
+	const auto g = estimate_accuracy(six, in);
+	EXPECT_EQ(g.coverage, 0.99);
+	EXPECT_NEAR(g.coverage_factor, k99, 1e-9);
+	EXPECT_NEAR(g.pitch.value(), k99 * 20.0 / 1000.0 * rad_to_deg, 1e-9);
+	// One dominant uniform term (a flip without temperature points, below):
+	// 50.171 mg over σ = √(1801/3) mg, 2.05.
+	const auto u = estimate_accuracy(flip_at({}), level(0, 1000));
+	EXPECT_GE(u.coverage_factor, 50.170563 / std::sqrt(1801.0 / 3.0));
+	EXPECT_LE(u.coverage_factor, 1.01 * 50.170563 / std::sqrt(1801.0 / 3.0));
 }
 
 TEST(Accuracy, UncalibratedLevelTermByTerm)
@@ -77,13 +102,14 @@ TEST(Accuracy, UncalibratedLevelTermByTerm)
 	EXPECT_NEAR(x.uniform_limit.value(), 36.0, 1e-9); // 15 + 10 + 1 + 10
 	// z reads 1 g: its sensitivity term is 30 mg wide, 30/√3.
 	EXPECT_NEAR(e.axis[2].sensitivity.value(), 30.0 / sqrt3, 1e-12);
-	// At level pitch moves with x alone (∂θ/∂x = 1 rad/g): σ = √158 mg = 12.570 mrad,
-	// bound 2.5758 × 12.570 = 32.378 mrad = 1.8551° (the cap, 36 + 2.5758·4 = 46.3 mg,
-	// is not reached). Roll is the same through y.
+	// At level pitch moves with x alone (∂θ/∂x = 1 rad/g): σ = √158 mg = 12.570 mrad.
+	// The bound is the 99 % quantile of U(15) + U(10) + U(1) + U(10) + N(4) mg:
+	// 30.111 mrad = 1.7252° (the GUM's 2.5758 σ would say 32.378, 1.8551°). Roll
+	// is the same through y.
 	EXPECT_NEAR(e.pitch_sigma.value(), std::sqrt(158.0) / 1000.0 * rad_to_deg, 1e-9);
-	EXPECT_NEAR(e.pitch.value(), 1.855104, 1e-5);
-	EXPECT_NEAR(e.roll.value(), 1.855104, 1e-5);
-	EXPECT_NEAR(e.accuracy.value(), 1.855104, 1e-5);
+	expect_quantile(e.pitch, 30.110584);
+	EXPECT_NEAR(e.roll.value(), e.pitch.value(), 1e-12);
+	EXPECT_NEAR(e.accuracy.value(), e.pitch.value(), 1e-12);
 	// Table 1's worst-case sum for the same reading: 15 + 10 + 10 + 24 = 59 mg, 3.4°.
 	EXPECT_LT(e.accuracy.value(), 3.3);
 }
@@ -92,14 +118,15 @@ TEST(Accuracy, ArticleCalibrationAtAmbient)
 {
 	// Flip + three-point offset compensation, 100 samples of 4 mg, 25 °C, level:
 	// nonlinearity 10/√3, cross-axis 1/√3, drift 0 (inside the span), stress/ageing
-	// 10/√3, noise 4/√100 = 0.4. Variance 201/3 + 0.16 = 67.16 mg², σ = 8.1951 mg;
-	// 2.5758 × 8.1951 = 21.109 mg → 1.2095° (Table 1's sum: 22.4 mg, 1.28°).
+	// 10/√3, noise 4/√100 = 0.4. Variance 201/3 + 0.16 = 67.16 mg², σ = 8.1951 mg.
+	// The quantile of U(10) + U(1) + U(10) + N(0.4): 18.127 mg → 1.0386° (the GUM's
+	// 2.5758 σ: 21.109 mg, 1.2095°; Table 1's sum: 22.4 mg, 1.28°).
 	const auto e = estimate_accuracy(flip_at({-40, 25, 85}), level(4, 100));
 	EXPECT_NEAR(e.axis[0].initial_offset.value(), 0.0, 1e-12);
 	EXPECT_NEAR(e.axis[2].sensitivity.value(), 0.0, 1e-12);
 	EXPECT_NEAR(e.axis[0].noise.value(), 0.4, 1e-12);
 	EXPECT_NEAR(e.axis[0].combined.value(), std::sqrt(67.16), 1e-9);
-	EXPECT_NEAR(e.accuracy.value(), 1.209470, 1e-5);
+	expect_quantile(e.accuracy, 18.127382);
 	// Linearity removes the 10 mg; the fit's residual (0.5 mg rms) takes its place:
 	// variance 101/3 + 0.16 + 0.25.
 	auto lin = flip_at({-40, 25, 85});
@@ -187,15 +214,16 @@ TEST(Accuracy, UnknownTemperatureGetsTheFullDrift)
 		    40.0 / sqrt3, 1e-12);
 }
 
-TEST(Accuracy, CappedByTheArithmeticBoundWhenOneUniformTermDominates)
+TEST(Accuracy, OneDominantUniformTermIsNotTakenAsGaussian)
 {
-	// Flip without any temperature point, noise-free: x has nonlinearity 10, cross
-	// 1, drift 40, stress/ageing 10 mg, all uniform. k·σ = 2.5758·√(1801/3) =
-	// 63.1 mg exceeds their sum 61 mg, which bounds the error with certainty: the
-	// bound is 61 mrad = 3.4950°.
+	// Flip without any temperature point, 1000 samples of no noise: x has
+	// nonlinearity 10, cross 1, drift 40, stress/ageing 10 mg, all uniform. k·σ =
+	// 2.5758·√(1801/3) = 63.1 mg would exceed even their sum, 61 mg; their sum's
+	// own quantile is 50.171 mg (2.8746°).
 	const auto e = estimate_accuracy(flip_at({}), level(0, 1000));
 	EXPECT_NEAR(e.axis[0].combined.value(), std::sqrt(1801.0 / 3.0), 1e-9);
-	EXPECT_NEAR(e.pitch.value(), 61.0 / 1000.0 * rad_to_deg, 1e-9);
+	expect_quantile(e.pitch, 50.170563);
+	EXPECT_LT(e.pitch.value(), 61.0 / 1000.0 * rad_to_deg);
 }
 
 TEST(Accuracy, MoreSamplesShrinkTheNoiseTerm)
@@ -242,12 +270,15 @@ TEST(Accuracy, GeometryAtThirtyDegreesPitch)
 	// z: 100/3 + 0.5²/3 + 100/3 = 66.75 mg².
 	// pitch = atan2(x, √(y² + z²)): ∂θ/∂x = cos 30°, ∂θ/∂z = −sin 30°:
 	//   σ² = 0.75·66.917 + 0.25·66.75 = 66.875 mg²;
-	// roll = atan2(y, z): ∂φ/∂y = z/(y² + z²) = 1/cos 30°: σ² = 67/0.75 = 89.333 mg²,
-	// bound 2.5758 × 9.4516 = 24.346 mrad = 1.3949° (cap 24.67 not reached).
+	// roll = atan2(y, z): ∂φ/∂y = z/(y² + z²) = 1/cos 30°: σ² = 67/0.75 = 89.333 mg².
+	// Bounds: roll the quantile of y's U(10), U(0.5), U(0.866), U(10), each over
+	// cos 30°: 20.883 mrad; pitch that of x's U(10), U(0.866), U(10) times cos 30°
+	// and z's U(10), U(0.5), U(10) times sin 30°: 19.615 mrad.
 	const auto e = estimate_accuracy(flip_at({25}), pitched(30, 0, 1000));
 	EXPECT_NEAR(e.pitch_sigma.value(), std::sqrt(66.875) / 1000.0 * rad_to_deg, 1e-7);
 	EXPECT_NEAR(e.roll_sigma.value(), std::sqrt(67.0 / 0.75) / 1000.0 * rad_to_deg, 1e-7);
-	EXPECT_NEAR(e.roll.value(), 1.394911, 1e-5);
+	expect_quantile(e.roll, 20.882928);
+	expect_quantile(e.pitch, 19.614827);
 	EXPECT_NEAR(e.accuracy.value(), e.roll.value(), 1e-12);
 	// Uncalibrated the sensitivity grows with the reading: 3 % of 0.5 g on x.
 	EXPECT_NEAR(estimate_accuracy(calibration{}, pitched(30, 0, 1000)).axis[0].sensitivity.value(),

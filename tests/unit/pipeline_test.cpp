@@ -322,8 +322,10 @@ TEST(Pipeline, TrackedOffsetUncertaintyReplacesTheAgeingTermInAccuracy)
 	// A flip calibration at 25 °C and a noise-free level part: x and y each carry
 	// nonlinearity 10 mg and cross-axis 1 mg (uniform) and, untracked, 10 mg of
 	// stress and ageing. Tracked with a 3 mg (3σ) uncertainty, σ = 1 mg replaces
-	// the 10 mg: k·σ = 2.5758·√(101/3 + 1) = 15.17 mg exceeds the arithmetic
-	// 10 + 1 + 2.5758·1 = 13.576 mg, the bound: 13.576 mrad = 0.7778°.
+	// the 10 mg: the 99 % quantile of U(10) + U(1) + N(1) mg is 11.131 mg
+	// (computed independently, by inverting the characteristic function; the
+	// pipeline's bound may exceed it by its grid margin and by what its cache
+	// adds, 3 % at most): 11.131 mrad = 0.6378°.
 	calibration cal;
 	cal.steps = step_flip;
 	cal.temperature_points = {celsius(25)};
@@ -348,7 +350,10 @@ TEST(Pipeline, TrackedOffsetUncertaintyReplacesTheAgeingTermInAccuracy)
 		band.axis[i] = {g_force(0.0), milli_g(3.0), true};
 	p.set_offset_correction(offset_correction({band}, milli_g(10.0), 0.2));
 	const double tracked = feed();
-	EXPECT_NEAR(tracked, 13.5758293 / 1000.0 * 180.0 / std::numbers::pi, 1e-6);
-	// Untracked: √(201/3) mg · 2.5758 = 21.08 mg (cap 21 + 0 = 21 mg): 1.2032°.
-	EXPECT_NEAR(untracked, 21.0 / 1000.0 * 180.0 / std::numbers::pi, 1e-6);
+	const double mrad = 1000.0 * std::numbers::pi / 180.0;
+	EXPECT_GE(tracked * mrad, 11.130792);
+	EXPECT_LE(tracked * mrad, 11.130792 * 1.03);
+	// Untracked: U(10) + U(1) + U(10), 18.085 mg: 1.0362°.
+	EXPECT_GE(untracked * mrad, 18.085146);
+	EXPECT_LE(untracked * mrad, 18.085146 * 1.03);
 }

@@ -106,7 +106,10 @@ TEST(TiltdMeasure, AveragesLongerUntilTheBoundIsMet)
 	const auto &r = s.reading();
 	EXPECT_LE(r.accuracy.value(), bound);
 	EXPECT_GT(r.averaged, 1000u) << "a mean of the minimum 100 samples is not that accurate";
-	EXPECT_LE(r.averaged, 3000u);
+	// A bound the pipeline reuses (coverage_bound_cache) is that of a σ up to 4/3
+	// of this mean's, so of a mean up to 16/9 as short: 3000 samples' bound is
+	// shown by 5334 at the latest.
+	EXPECT_LE(r.averaged, 5334u);
 	EXPECT_TRUE(r.stationary);
 	// An ideal part: the mean is off by its noise only, 4 mg / √1000 ≈ 0.13 mg
 	// (0.007°); 0.05° is seven times that.
@@ -169,8 +172,11 @@ TEST(TiltdMeasure, MotionRestartsTheMean)
 
 TEST(TiltdMeasure, TheDeadlineAtRestNamesTheBestReached)
 {
-	// What 20000 samples reach cannot be had from the 1000 one second gives.
-	const double bound = accuracy_after(20000);
+	// What 3000 samples reach cannot be had from the 1000 one second gives.
+	// (Beyond some 10⁴ samples the noise term no longer moves the bound: the
+	// uniform terms dominate it, and a mean that differs by its noise moves the
+	// bound as much as 10⁵ samples would.)
+	const double bound = accuracy_after(3000);
 	still_part part;
 	measure_session s({}, full_calibration(), rate_hz, request(bound, seconds(1)), 0ns);
 	EXPECT_EQ(s.window(), 1000u) << "the mean is as long as the timeout allows";

@@ -3,8 +3,8 @@
 // pitch and roll, built from what is known for this reading, not the sum of every
 // worst case.
 //
-// Method (the GUM's: standard uncertainties combined in quadrature, then a
-// coverage factor). Per accelerometer axis i, with a the corrected mean (g):
+// Method: every term an independent error with a stated distribution, their sum's
+// 99 % quantile the bound. Per accelerometer axis i, with a the corrected mean (g):
 //   sensitivity    uniform ±s·|a_i| (s = 3 %) without a gain calibration (flip,
 //                  six-position); 0 with one
 //   initial offset uniform ±15 mg without an offset calibration (zero, flip,
@@ -36,18 +36,23 @@
 // A spec limit ±L with nothing known inside it is a uniform distribution: its
 // standard uncertainty is L / √3. Terms are independent, within an axis and
 // between axes. A calibration that cannot be verified to be this part's (the part
-// is not identified) removes nothing: each term it would remove keeps its spec
-// limit, doubled in variance — the correction may be another part's, and the
-// difference of two parts' errors has variance 2·L²/3.
+// is not identified) removes nothing: each term it would remove counts twice, two
+// independent uniform terms of its spec limit — the correction may be another
+// part's, and the difference of two parts' errors has variance 2·L²/3.
 //
-// Geometry. The per-axis uncertainties go to pitch and roll through the Jacobian of
-// the inclination the pipeline computes (mount matrix; a 2-axis part's z from
-// √(1 − x² − y²)): σ_θ² = Σ_i (∂θ/∂a_i)² u_i². The bound is k·σ_θ with
-// k = Φ⁻¹(1 − (1 − coverage)/2) = 2.576 for 99 %, the combination taken as Gaussian
-// (the central limit of several terms). It is never above the arithmetic bound
-// Σ_i |∂θ/∂a_i|·L_i + k·σ_gauss (every uniform term at its limit, the Gaussian ones
-// at k σ), which covers at least 99 % whatever the shape: that cap matters when
-// one uniform term dominates, where k·L/√3 = 1.49 L would exceed the limit L.
+// Geometry. The per-axis terms go to pitch and roll through the Jacobian of the
+// inclination the pipeline computes (mount matrix; a 2-axis part's z from
+// √(1 − x² − y²)): the angle's error is Σ_i ∂θ/∂a_i · e_i, so each uniform term
+// of axis i becomes a uniform term of half-width |∂θ/∂a_i|·L, and the Gaussian
+// ones combine into σ_g² = Σ_i (∂θ/∂a_i)² g_i². Its standard uncertainty is
+// σ_θ² = Σ_i (∂θ/∂a_i)² u_i².
+//
+// The bound is that sum's own 99 % quantile (coverage_bound: the GUM Supplement
+// 1's propagation of distributions, not the GUM's k·σ_θ): where many terms of
+// like size combine it is close to 2.576 σ_θ, the Gaussian's; where one uniform
+// term of limit L dominates it is close to 0.99 L (k·σ would claim 1.49 L). It
+// is never above the arithmetic bound Σ|∂θ/∂a_i|·L + 2.576 σ_g, which holds
+// whatever the shape.
 #pragma once
 
 #include <array>
@@ -55,6 +60,7 @@
 #include <optional>
 
 #include "tilt/calibration.hpp"
+#include "tilt/coverage_bound.hpp"
 #include "tilt/units.hpp"
 
 namespace tilt {
@@ -108,11 +114,19 @@ struct accuracy_terms {
 	milli_g combined{0.0};
 	milli_g gaussian{0.0};
 	milli_g uniform_limit{0.0};
+	// Each uniform term's half-width: sensitivity, initial offset, nonlinearity,
+	// two cross-axis, drift, stress and ageing; twice each a distrusted
+	// calibration claims to remove.
+	static constexpr std::size_t max_limits = 14;
+	std::array<milli_g, max_limits> limits{};
+	std::size_t limit_count = 0;
 };
 
 struct accuracy_estimate {
 	std::array<accuracy_terms, 3> axis{};
-	double coverage_factor = 0.0; // k
+	double coverage = 0.0;        // of the bounds, two-sided (the model's)
+	double coverage_factor = 0.0; // Accuracy / its angle's σ: 2.576 for a Gaussian, less when
+				      // a uniform term dominates
 	degrees pitch_sigma{0.0};     // standard uncertainties
 	degrees roll_sigma{0.0};
 	degrees pitch{0.0};           // coverage bounds
@@ -130,8 +144,16 @@ struct accuracy_estimate {
 							      const accuracy_input &in,
 							      const accuracy_model &model = {});
 
+// The bounds of the last readings, reused while the terms barely move
+// (coverage_bound_cache: never below the bound computed afresh). One per
+// pipeline; nullptr computes every bound.
+struct accuracy_cache {
+	coverage_bound_cache pitch, roll;
+};
+
 [[nodiscard]] accuracy_estimate estimate_accuracy(const calibration &cal, const accuracy_input &in,
-						  const accuracy_model &model = {});
+						  const accuracy_model &model = {},
+						  accuracy_cache *cache = nullptr);
 
 // Angle error (degrees, ≥ 0) at angle θ for an acceleration error e (≥ 0) on the
 // single axis of θ = asin(A): the larger of asin(sin θ + e) − θ and θ − asin(sin θ − e).

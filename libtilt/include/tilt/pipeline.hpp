@@ -132,6 +132,9 @@ private:
 	running_mean<3> window_;
 	block_mean<3> block_;
 	mutable coefficients coef_;
+	// The Accuracy's last bounds, reused while a part at rest barely changes
+	// them: one for the readings, one for those with another noise_of_n.
+	mutable std::array<accuracy_cache, 2> bound_cache_;
 	// Newest sample.
 	std::chrono::nanoseconds time_{};
 	double temperature_ = 25.0;
