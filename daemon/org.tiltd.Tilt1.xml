@@ -24,10 +24,11 @@
          measured now and the samples averaged, the distance of the temperature
          from the calibration temperatures (the full drift when either
          temperature is unknown), the in-service offset tracking, and whether the
-         calibration is verified to be this part's: standard uncertainties in
-         quadrature (a spec limit ±L with nothing known inside it taken as
-         uniform, L/√3), times k = 2.576, through the inclination geometry; never
-         above the arithmetic sum of the limits. 90 when the geometry is
+         calibration is verified to be this part's: each term an independent
+         error (a spec limit ±L with nothing known inside it uniform, a
+         measured term Gaussian), carried through the inclination geometry, and
+         the bound their sum's own 99 % quantile (numerical convolution; never
+         above the arithmetic sum of the limits). 90 when the geometry is
          saturated. Not a worst case: 1 reading in 100 may lie outside it. -->
     <property name="Accuracy" type="d" access="read">
       <annotation name="org.freedesktop.DBus.Property.EmitsChangedSignal" value="true"/>

@@ -113,10 +113,10 @@ TEST(Pipeline, EndToEndCalibratedAnglesAndAccuracy)
 		EXPECT_GT(std::fabs(u.pitch.value() - 8.0) + std::fabs(u.roll.value() + 4.0), 0.3);
 		EXPECT_GT(r.accuracy.value(), std::fabs(r.pitch.value() - 8.0));
 		EXPECT_LT(r.accuracy.value(), 1.0);
-		// Uncalibrated the spec limits alone (accuracy.hpp): at 25 °C about
-		// 2.576 · √(142 + 6 + 0.16) mg ≈ 31 mg ≈ 1.8° (offset 15, nonlinearity 10,
-		// ageing 10, cross 1 mg uniform; 3 % of the 0.14 g on x; noise 0.4 mg),
-		// more away from 25 °C where the temperature drift adds.
+		// Uncalibrated the spec limits alone (accuracy.hpp): at 25 °C the 99 %
+		// quantile of offset 15, nonlinearity 10, ageing 10, cross 1 mg and 3 % of
+		// the 0.14 g on x (uniform), noise 0.4 mg: about 30 mg ≈ 1.7°, more away
+		// from 25 °C where the temperature drift adds.
 		EXPECT_GT(u.accuracy.value(), std::max(std::fabs(u.pitch.value() - 8.0),
 						       std::fabs(u.roll.value() + 4.0)));
 		EXPECT_GT(u.accuracy.value(), temp == 25.0 ? 1.6 : 2.2) << temp;
