@@ -16,13 +16,17 @@
 //
 // Usage: bench_service_life_mc [--parts N] [--parkings K] [--seed S] [--measurements M]
 //                              [--narrow]   (history only at -10…40 °C)
+//                              [--dump FILE] (a CSV of every tracked 3-axis measurement)
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -331,7 +335,14 @@ int main(int argc, char **argv)
 {
 	const settings s = parse(argc, argv);
 	const auto start = std::chrono::steady_clock::now();
-	std::FILE *dump = s.dump.empty() ? nullptr : std::fopen(s.dump.c_str(), "w");
+	// The dump file, closed on every way out of main.
+	const std::unique_ptr<std::FILE, int (*)(std::FILE *)> dump_file(
+		s.dump.empty() ? nullptr : std::fopen(s.dump.c_str(), "w"), &std::fclose);
+	if (!s.dump.empty() && !dump_file) {
+		std::fprintf(stderr, "--dump %s: %s\n", s.dump.c_str(), std::strerror(errno));
+		return 1;
+	}
+	std::FILE *dump = dump_file.get();
 	if (dump)
 		std::fprintf(dump, "part,temp_c,pitch,roll,err_pitch,err_roll,accuracy,"
 				   "ex_mg,ux_mg,rx_mg,ey_mg,uy_mg,ry_mg,ez_mg,uz_mg,rz_mg\n");
@@ -344,8 +355,6 @@ int main(int argc, char **argv)
 			run_part(s, axes_of[k], i, pop[k], conditions, dump);
 	}
 	const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-	if (dump)
-		std::fclose(dump);
 
 	std::printf("Service-life Monte Carlo: %zu parts of each kind (seed %llu), best end-of-line "
 		    "calibration, then an\nageing offset uniform within ±%.0f mg per axis, then %zu "
